@@ -1,0 +1,18 @@
+# amesh_core: the mesher library. Depends on Eigen (public headers), spdlog, nlohmann-json and
+# CGAL (private). No gRPC, protobuf or networking here.
+add_library(amesh_core)
+add_library(amesh::core ALIAS amesh_core)
+target_compile_features(amesh_core PUBLIC cxx_std_20)
+target_include_directories(amesh_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+target_link_libraries(amesh_core PUBLIC Eigen3::Eigen PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
+amesh_warnings(amesh_core)
+
+# Each concept lists its own sources.
+include(amesh/common/sources.cmake)
+include(amesh/geometry/sources.cmake)
+include(amesh/metric/sources.cmake)
+include(amesh/mesh/sources.cmake)
+include(amesh/io/sources.cmake)
+include(amesh/quality/sources.cmake)
+include(amesh/generate/sources.cmake)

@@ -1,0 +1,77 @@
+// File: amesh/generate/adapt.h
+//
+// The generator's one entry point: a domain and a metric field in, a mesh unit-sized in the
+// metric and aligned with it out (Marcum & Alauzet 2014, DESIGN.md §2): boundary
+// discretisation in the metric, boundary-only Delaunay triangulation with boundary recovery,
+// advancing-point (or advancing-front) point placement along the metric eigenvectors, metric
+// reconnection, smoothing, and an optional quad-dominant merge.
+//
+//   amesh::AdaptInput in{amesh::Domain::unit_square(), field};
+//   amesh::AdaptOptions opt;                    // the paper's best: advancing-point, aligned
+//   auto r = amesh::adapt(in, opt, on_progress, [&] { return stop_requested; });
+//   if (!r) return r.status();
+//   write(r->mesh); print(r->report);
+//
+// Deterministic: the same input and options give bit-identical output. Never returns an
+// invalid mesh. A metric that cannot be met still gives a valid mesh, with warnings saying
+// where it falls short.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "amesh/common/status.h"
+#include "amesh/generate/domain.h"
+#include "amesh/mesh/mesh.h"
+#include "amesh/metric/metric_field.h"
+#include "amesh/quality/quality_report.h"
+
+namespace amesh {
+
+enum class Placement {
+  kAdvancingPoint,  // right-angle placement: one point from each end of an active edge
+  kAdvancingFront,  // one point from the edge midpoint at metric height sqrt(3)/2
+};
+
+struct AdaptOptions {
+  Placement placement = Placement::kAdvancingPoint;
+  bool aligned = true;         // place along the metric eigenvector nearest the front normal
+  bool smoothing = true;       // metric-aware smoothing + final reconnection
+  bool quad_dominant = false;  // merge right-angle triangle pairs into quads
+  double gradation = 0.0;      // > 1: bound the metric's growth per unit length (mmg hgrad); 0 off
+  double hmin = 0.0;           // > 0: clip metric sizes from below
+  double hmax = 0.0;           // > 0: clip metric sizes from above
+  std::int64_t max_vertices = 50'000'000;  // RESOURCE_EXHAUSTED beyond this
+  double corner_angle_deg = 30.0;          // boundary turns sharper than this become corners
+  bool compute_report = true;              // fill AdaptResult::report
+};
+
+struct Progress {
+  std::string_view stage;  // "boundary", "triangulate", "insert", "smooth", "quads", "report"
+  double fraction = 0.0;   // 0..1 within the stage, best effort
+  std::int64_t vertices = 0;
+};
+using ProgressFn = std::function<void(const Progress&)>;
+// Polled often (at least every few milliseconds of work); true = stop with CANCELLED.
+using CancelFn = std::function<bool()>;
+
+struct AdaptInput {
+  Domain domain;
+  std::shared_ptr<const MetricField> metric;
+};
+
+struct AdaptResult {
+  Mesh mesh;  // triangles, quads, boundary edges (with refs), corners; adjacency not built
+  QualityReport report;
+  std::vector<StageTiming> timings;
+  std::vector<std::string> warnings;  // where the metric could not be met
+};
+
+Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options = {},
+                            const ProgressFn& progress = {}, const CancelFn& cancel = {});
+
+}  // namespace amesh

@@ -1,0 +1,1 @@
+# Sources of core/amesh/generate (owned by that concept).

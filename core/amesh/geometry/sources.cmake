@@ -1,0 +1,1 @@
+# Sources of core/amesh/geometry (owned by that concept).

@@ -1,0 +1,1 @@
+# Sources of core/amesh/io (owned by that concept).

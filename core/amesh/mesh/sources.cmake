@@ -1,0 +1,1 @@
+# Sources of core/amesh/mesh (owned by that concept).

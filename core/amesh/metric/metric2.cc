@@ -1,0 +1,196 @@
+#include "amesh/metric/metric2.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace amesh {
+namespace {
+
+// a*b - c*d without cancellation (Kahan's algorithm with fma).
+double diff_of_products(double a, double b, double c, double d) {
+  const double w = c * d;
+  const double e = std::fma(-c, d, w);
+  const double f = std::fma(a, b, -w);
+  return f + e;
+}
+
+}  // namespace
+
+SymEigen eigen_sym(const Sym2& s) {
+  SymEigen r;
+  const double m = 0.5 * (s.a + s.c);
+  const double h = 0.5 * (s.a - s.c);
+  const double rad = std::hypot(h, s.b);
+  r.lambda1 = m + rad;
+  // The smaller eigenvalue from the determinant when it would cancel.
+  if (m > 0 && rad > 0.5 * m) {
+    r.lambda2 = diff_of_products(s.a, s.c, s.b, s.b) / r.lambda1;
+  } else {
+    r.lambda2 = m - rad;
+  }
+  if (r.lambda2 > r.lambda1) r.lambda2 = r.lambda1;
+  r.phi = (rad > 0) ? 0.5 * std::atan2(2.0 * s.b, s.a - s.c) : 0.0;
+  r.v1 = {std::cos(r.phi), std::sin(r.phi)};
+  r.v2 = perp(r.v1);
+  return r;
+}
+
+Sym2 from_eigen_sym(double lambda1, double lambda2, double phi) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  return {lambda1 * c * c + lambda2 * s * s, (lambda1 - lambda2) * c * s,
+          lambda1 * s * s + lambda2 * c * c};
+}
+
+Metric2 Metric2::from_sizes(double h1, double h2, double theta) {
+  // size h1 along theta means eigenvalue h1^-2 for eigenvector (cos theta, sin theta).
+  return from_sym(from_eigen_sym(1.0 / (h1 * h1), 1.0 / (h2 * h2), theta));
+}
+
+Eigen::Matrix2d Metric2::matrix() const {
+  Eigen::Matrix2d m;
+  m << m_.a, m_.b, m_.b, m_.c;
+  return m;
+}
+
+double Metric2::det() const { return diff_of_products(m_.a, m_.c, m_.b, m_.b); }
+
+double Metric2::h_min() const { return 1.0 / std::sqrt(eigen().lambda1); }
+double Metric2::h_max() const { return 1.0 / std::sqrt(eigen().lambda2); }
+
+double Metric2::anisotropy() const {
+  const SymEigen e = eigen();
+  if (e.lambda2 <= 0) return std::numeric_limits<double>::infinity();
+  return std::sqrt(e.lambda1 / e.lambda2);
+}
+
+double Metric2::length(Vec2 u) const { return std::sqrt(std::max(0.0, length2(u))); }
+
+double Metric2::sqrt_det() const { return std::sqrt(std::max(0.0, det())); }
+
+double Metric2::cos_angle(Vec2 u, Vec2 v) const {
+  const double nu = length(u), nv = length(v);
+  if (nu == 0 || nv == 0) return 1.0;
+  return std::clamp(dot(u, v) / (nu * nv), -1.0, 1.0);
+}
+
+Vec2 Metric2::to_metric_space(Vec2 u) const {
+  const SymEigen e = eigen();
+  const double s1 = std::sqrt(std::max(0.0, e.lambda1));
+  const double s2 = std::sqrt(std::max(0.0, e.lambda2));
+  // M^{1/2} u = R diag(sqrt(l)) R^T u
+  const double c1 = s1 * amesh::dot(e.v1, u), c2 = s2 * amesh::dot(e.v2, u);
+  return e.v1 * c1 + e.v2 * c2;
+}
+
+Sym2 Metric2::log() const {
+  const SymEigen e = eigen();
+  return from_eigen_sym(std::log(e.lambda1), std::log(e.lambda2), e.phi);
+}
+
+Metric2 Metric2::exp(const Sym2& s) {
+  const SymEigen e = eigen_sym(s);
+  return from_sym(from_eigen_sym(std::exp(e.lambda1), std::exp(e.lambda2), e.phi));
+}
+
+Metric2 Metric2::power(double alpha) const { return exp(log() * alpha); }
+
+Metric2 Metric2::clipped(double hmin, double hmax, double max_aniso) const {
+  const SymEigen e = eigen();
+  double l1 = e.lambda1, l2 = e.lambda2;
+  if (hmin > 0) {
+    const double lmax = 1.0 / (hmin * hmin);
+    l1 = std::min(l1, lmax);
+    l2 = std::min(l2, lmax);
+  }
+  if (hmax > 0) {
+    const double lmin = 1.0 / (hmax * hmax);
+    l1 = std::max(l1, lmin);
+    l2 = std::max(l2, lmin);
+  }
+  if (max_aniso >= 1.0) {
+    // h2/h1 = sqrt(l1/l2) <= max_aniso: raise the small eigenvalue (shrink the large size).
+    l2 = std::max(l2, l1 / (max_aniso * max_aniso));
+  }
+  return from_sym(from_eigen_sym(l1, l2, e.phi));
+}
+
+bool Metric2::is_spd() const {
+  if (!std::isfinite(m_.a) || !std::isfinite(m_.b) || !std::isfinite(m_.c)) return false;
+  return m_.a > 0 && m_.c > 0 && det() > 0;
+}
+
+Status Metric2::validate(const std::string& what) const {
+  if (!std::isfinite(m_.a) || !std::isfinite(m_.b) || !std::isfinite(m_.c)) {
+    std::ostringstream os;
+    os << what << ": non-finite component (m11 m12 m22 = " << m_.a << " " << m_.b << " " << m_.c
+       << ")";
+    return invalid_argument(os.str());
+  }
+  if (!(m_.a > 0 && m_.c > 0 && det() > 0)) {
+    std::ostringstream os;
+    os << what << ": not positive definite (m11 m12 m22 = " << m_.a << " " << m_.b << " " << m_.c
+       << ", det = " << det() << ")";
+    return invalid_argument(os.str());
+  }
+  return {};
+}
+
+Metric2 log_interpolate_logs(std::span<const Sym2> logs, std::span<const double> weights) {
+  Sym2 acc;
+  const std::size_t n = std::min(logs.size(), weights.size());
+  for (std::size_t i = 0; i < n; ++i) acc += logs[i] * weights[i];
+  return Metric2::exp(acc);
+}
+
+Metric2 log_interpolate(std::span<const Metric2> metrics, std::span<const double> weights) {
+  Sym2 acc;
+  const std::size_t n = std::min(metrics.size(), weights.size());
+  for (std::size_t i = 0; i < n; ++i) acc += metrics[i].log() * weights[i];
+  return Metric2::exp(acc);
+}
+
+Metric2 log_interpolate(std::initializer_list<Metric2> metrics,
+                        std::initializer_list<double> weights) {
+  return log_interpolate(std::span<const Metric2>(metrics.begin(), metrics.size()),
+                         std::span<const double>(weights.begin(), weights.size()));
+}
+
+Metric2 log_interpolate(const Metric2& a, const Metric2& b, double t) {
+  return Metric2::exp(a.log() * (1.0 - t) + b.log() * t);
+}
+
+Metric2 intersect(const Metric2& a, const Metric2& b) {
+  // With S = A^{-1/2}: C = S B S, C = Q diag(mu) Q^T; result = A^{1/2} Q diag(max(1, mu)) Q^T
+  // A^{1/2}.
+  const SymEigen ea = eigen_sym(a.sym());
+  const double s1 = std::sqrt(ea.lambda1), s2 = std::sqrt(ea.lambda2);
+  const Sym2 half = from_eigen_sym(s1, s2, ea.phi);                  // A^{1/2}
+  const Sym2 inv_half = from_eigen_sym(1.0 / s1, 1.0 / s2, ea.phi);  // A^{-1/2}
+  auto mul = [](const Sym2& x, const Sym2& y) {                      // x*y (general 2x2, row-major)
+    return Eigen::Matrix2d{{x.a * y.a + x.b * y.b, x.a * y.b + x.b * y.c},
+                           {x.b * y.a + x.c * y.b, x.b * y.b + x.c * y.c}};
+  };
+  const Eigen::Matrix2d sb = mul(inv_half, b.sym());
+  const Eigen::Matrix2d is{{inv_half.a, inv_half.b}, {inv_half.b, inv_half.c}};
+  Eigen::Matrix2d c = sb * is;
+  const Sym2 cs{c(0, 0), 0.5 * (c(0, 1) + c(1, 0)), c(1, 1)};
+  const SymEigen ec = eigen_sym(cs);
+  const Sym2 d = from_eigen_sym(std::max(1.0, ec.lambda1), std::max(1.0, ec.lambda2), ec.phi);
+  const Eigen::Matrix2d h{{half.a, half.b}, {half.b, half.c}};
+  const Eigen::Matrix2d dm{{d.a, d.b}, {d.b, d.c}};
+  const Eigen::Matrix2d r = h * dm * h;
+  return {r(0, 0), 0.5 * (r(0, 1) + r(1, 0)), r(1, 1)};
+}
+
+double edge_length_geometric(Vec2 e, const Metric2& m_start, const Metric2& m_end) {
+  double l1 = m_start.length(e), l2 = m_end.length(e);
+  if (l1 < l2) std::swap(l1, l2);
+  if (l2 <= 0) return l1;
+  const double a = l1 / l2;
+  if (a < 1.0 + 1e-9) return 0.5 * (l1 + l2);
+  return l1 * (a - 1.0) / (a * std::log(a));
+}
+
+}  // namespace amesh

@@ -1,0 +1,1 @@
+# Sources of core/amesh/quality (owned by that concept).

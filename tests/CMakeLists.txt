@@ -1,0 +1,8 @@
+add_subdirectory(core)
+if(AMESH_BUILD_SERVICE)
+  add_subdirectory(server)
+  add_subdirectory(client)
+endif()
+if(AMESH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

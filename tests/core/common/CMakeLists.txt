@@ -1,0 +1,1 @@
+amesh_test(status_test status_test.cc LIBS amesh::core)
