@@ -51,21 +51,38 @@ struct MeshWithFields {
   std::vector<Field> fields;
 };
 
+// Reads .mesh / .meshb / .msh. Refs are filled (zeros where the file has none) except
+// vertex_ref from a .msh, which is set only when a corner has a nonzero physical tag. A .msh
+// element's ref is the first physical tag of its entity (0 without one); vertices are
+// numbered by increasing node tag. Orientation is kept as in the file.
 Expected<Mesh> read_mesh(const std::string& path);
 Expected<MeshWithFields> read_mesh_with_fields(const std::string& path);
 
 struct WriteOptions {
-  int meshb_version = 2;  // .meshb: 2 (32-bit ints, 64-bit reals) or 3 (64-bit offsets)
+  // .meshb/.solb: 2 (32-bit ints, 64-bit reals), 3 (64-bit offsets) or 4 (64-bit ints too).
+  int meshb_version = 2;
   // .vtu only: per-cell scalar fields (e.g. "quality_metric", "max_angle"), one value per
   // triangle followed by one per quad.
   std::vector<Field> cell_fields;
 };
-// Writes `mesh` (and for .msh/.vtu the given per-vertex fields) in the format of `path`.
+// Writes `mesh` (and for .msh/.vtu the given per-vertex fields; Medit files carry none, use
+// write_sol) in the format of `path`. INVALID_ARGUMENT when an index is out of range, a ref
+// array has the wrong size, a value is not finite or a field has the wrong size; IO_ERROR
+// naming the path when the file cannot be written. Numbers are written in their shortest form
+// that reads back to the same double.
+// What each format keeps: Medit (.mesh/.meshb) everything but the adjacency; Gmsh keeps
+// vertices, cells, edges and their refs, corners (as point elements, with their vertex_ref),
+// not the refs of other vertices nor required entities; .vtu is for viewing.
 Status write_mesh(const Mesh& mesh, const std::string& path,
                   const std::vector<Field>& vertex_fields = {}, const WriteOptions& options = {});
 
-// Reads a .sol/.solb. expected_vertices >= 0 checks the vertex count (PARSE_ERROR on mismatch).
+// Reads a .sol/.solb (fields named "sol0", "sol1", ...; a 3D file is read when planar), or the
+// NodeData of a .msh. expected_vertices >= 0 checks the vertex count (PARSE_ERROR on mismatch).
+// Values are not judged (a type-3 field need not be SPD); NaN/inf is a PARSE_ERROR.
 Expected<Solution> read_sol(const std::string& path, Index expected_vertices = -1);
+// Writes a .sol/.solb (all fields in one SolAtVertices block); .solb uses version 2.
 Status write_sol(const Solution& sol, const std::string& path);
+// Same, .solb in options.meshb_version (2, 3 or 4).
+Status write_sol(const Solution& sol, const std::string& path, const WriteOptions& options);
 
 }  // namespace amesh::io
