@@ -37,11 +37,14 @@ class MetricField {
 };
 
 // Riemannian length of segment [p, q] (paper eq. 3) by `gauss_points`-point Gauss-Legendre
-// quadrature of sqrt(e^T M(x(t)) e) (DESIGN.md §4 uses 8 points). gauss_points in [1, 16].
+// quadrature of sqrt(e^T M(x(t)) e) (DESIGN.md §4 uses 8 points). gauss_points in [1, 16]
+// (clamped to that range). `hint` is passed to every field.at() call and left where the last
+// quadrature point was found.
 double edge_length(const MetricField& field, Vec2 p, Vec2 q, LocateHint& hint,
                    int gauss_points = 8);
 
-// Gauss-Legendre nodes on [0, 1] and weights summing to 1, for n in [1, 16].
+// Gauss-Legendre nodes on [0, 1] and weights summing to 1, for n in [1, 16] (static tables, no
+// allocation; nodes ascending). Any other n gives the empty rule {0, nullptr, nullptr}.
 struct GaussRule {
   int n = 0;
   const double* t = nullptr;

@@ -1,0 +1,117 @@
+#include "amesh/metric/background_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "amesh/metric/sym2_spectral.h"
+
+namespace amesh {
+namespace {
+
+// Barycentric coordinates of p in triangle (a, b, c), clamped to the triangle (for points that
+// are on or a rounding error away from it: the nearest-boundary answer of locate()).
+std::array<double, 3> clamped_bary(Vec2 a, Vec2 b, Vec2 c, Vec2 p) {
+  const double area = cross(b - a, c - a);
+  std::array<double, 3> w{1.0 / 3, 1.0 / 3, 1.0 / 3};
+  if (!(area > 0.0)) return w;
+  w[0] = std::max(0.0, cross(b - p, c - p) / area);
+  w[1] = std::max(0.0, cross(c - p, a - p) / area);
+  w[2] = std::max(0.0, cross(a - p, b - p) / area);
+  const double s = w[0] + w[1] + w[2];
+  if (!(s > 0.0)) return {1.0 / 3, 1.0 / 3, 1.0 / 3};
+  for (double& x : w) x /= s;
+  return w;
+}
+
+}  // namespace
+
+Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
+    Mesh mesh, std::vector<Metric2> metrics) {
+  const Index nv = mesh.num_vertices();
+  if (metrics.size() != mesh.xy.size()) {
+    return invalid_argument("background field: " + std::to_string(metrics.size()) +
+                            " metrics for " + std::to_string(nv) + " vertices");
+  }
+  for (Index v = 0; v < nv; ++v) {
+    if (!is_finite(mesh.xy[v])) {
+      return invalid_argument("background field: vertex " + std::to_string(v) +
+                              " has a non-finite coordinate");
+    }
+  }
+  // Quads are split along v0-v2 into two triangles.
+  for (Index q = 0; q < mesh.num_quads(); ++q) {
+    const auto& v = mesh.quad[q];
+    for (int k = 0; k < 4; ++k) {
+      if (v[k] < 0 || v[k] >= nv) {
+        return invalid_argument("background field: quad " + std::to_string(q) + ": vertex index " +
+                                std::to_string(v[k]) + " out of range [0, " + std::to_string(nv) +
+                                ")");
+      }
+    }
+    mesh.tri.push_back({v[0], v[1], v[2]});
+    mesh.tri.push_back({v[0], v[2], v[3]});
+    if (!mesh.tri_ref.empty() || !mesh.quad_ref.empty()) {
+      mesh.tri_ref.resize(mesh.tri.size() - 2, 0);
+      const std::int32_t ref = q < static_cast<Index>(mesh.quad_ref.size()) ? mesh.quad_ref[q] : 0;
+      mesh.tri_ref.push_back(ref);
+      mesh.tri_ref.push_back(ref);
+    }
+  }
+  mesh.quad.clear();
+  mesh.quad_ref.clear();
+  if (mesh.tri.empty()) return invalid_argument("background field: the mesh has no triangle");
+  for (Index t = 0; t < mesh.num_triangles(); ++t) {
+    const auto& v = mesh.tri[t];
+    for (int k = 0; k < 3; ++k) {
+      if (v[k] < 0 || v[k] >= nv) {
+        return invalid_argument("background field: triangle " + std::to_string(t) +
+                                ": vertex index " + std::to_string(v[k]) + " out of range [0, " +
+                                std::to_string(nv) + ")");
+      }
+    }
+    const double area2 = cross(mesh.xy[v[1]] - mesh.xy[v[0]], mesh.xy[v[2]] - mesh.xy[v[0]]);
+    if (!(area2 > 0.0)) {
+      std::ostringstream os;
+      os << "background field: triangle " << t << " (" << v[0] << ", " << v[1] << ", " << v[2]
+         << ") is not positively oriented (signed area " << 0.5 * area2 << ")";
+      return invalid_argument(os.str());
+    }
+  }
+  std::vector<Sym2> logs(metrics.size());
+  for (Index v = 0; v < nv; ++v) {
+    AMESH_RETURN_IF_ERROR(
+        metrics[v].validate("background field: metric at vertex " + std::to_string(v)));
+    logs[v] = sym_log(metrics[v]);
+  }
+  AMESH_RETURN_IF_ERROR(build_adjacency(mesh).with_context("background field"));
+  return std::shared_ptr<const BackgroundField>(
+      new BackgroundField(std::move(mesh), std::move(metrics), std::move(logs)));
+}
+
+Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
+  const Index nt = mesh_.num_triangles();
+  Index start = hint.triangle;
+  if (start < 0 || start >= nt) start = kNone;
+  const Location loc = locate(mesh_, p, start);
+  Index t = loc.triangle;
+  std::array<double, 3> w = loc.bary;
+  if (t < 0 || t >= nt) {
+    t = loc.nearest_triangle;
+    if (t < 0 || t >= nt) t = start >= 0 ? start : 0;  // locate() promises an answer; be safe
+    const auto& v = mesh_.tri[t];
+    w = clamped_bary(mesh_.xy[v[0]], mesh_.xy[v[1]], mesh_.xy[v[2]],
+                     is_finite(loc.nearest_point) ? loc.nearest_point : mesh_.xy[v[0]]);
+  }
+  hint.triangle = t;
+  const auto& v = mesh_.tri[t];
+  const Sym2 l = logs_[v[0]] * w[0] + logs_[v[1]] * w[1] + logs_[v[2]] * w[2];
+  return sym_exp(l);
+}
+
+std::string BackgroundField::describe() const {
+  return "background: " + std::to_string(mesh_.num_vertices()) + " vertices, " +
+         std::to_string(mesh_.num_triangles()) + " triangles";
+}
+
+}  // namespace amesh

@@ -1,0 +1,57 @@
+// File: amesh/metric/background_field.h
+//
+// BackgroundField: a metric given at the vertices of a triangle mesh, interpolated in the
+// log-Euclidean way of the paper's eq. 5: M(p) = exp(sum_i b_i(p) ln M_i) with b the barycentric
+// coordinates of p in the triangle that contains it. ln M is stored per vertex (logs()).
+//
+// Point location walks from hint.triangle (amesh::locate) and leaves the hint at the triangle
+// used, so consecutive nearby queries cost a few steps. A point outside the mesh gets the metric
+// of the nearest point of the mesh boundary. Queries allocate nothing and are safe from several
+// threads at once, each with its own LocateHint.
+//
+//   AMESH_ASSIGN_OR_RETURN(auto bg, BackgroundField::create(std::move(mesh), std::move(metrics)));
+//   LocateHint hint;
+//   Metric2 m = bg->at({0.3, 0.7}, hint);
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "amesh/common/status.h"
+#include "amesh/mesh/mesh.h"
+#include "amesh/metric/metric2.h"
+#include "amesh/metric/metric_field.h"
+
+namespace amesh {
+
+class BackgroundField final : public MetricField {
+ public:
+  // One metric per vertex of `mesh`. Validates: at least one triangle, every triangle index in
+  // range, every triangle positively oriented, every metric SPD and finite ("metric at vertex 12:
+  // not positive definite ..."), metrics.size() == number of vertices. Quads are split along
+  // v0-v2 into two triangles. (Re)builds the adjacency.
+  static Expected<std::shared_ptr<const BackgroundField>> create(Mesh mesh,
+                                                                 std::vector<Metric2> metrics);
+
+  Metric2 at(Vec2 p, LocateHint& hint) const override;
+  using MetricField::at;
+  std::string describe() const override;
+
+  // The background mesh (triangles only, with adjacency).
+  const Mesh& mesh() const { return mesh_; }
+  // ln M_i per vertex.
+  const std::vector<Sym2>& logs() const { return logs_; }
+  // M_i per vertex, as given.
+  const std::vector<Metric2>& metrics() const { return metrics_; }
+
+ private:
+  BackgroundField(Mesh mesh, std::vector<Metric2> metrics, std::vector<Sym2> logs)
+      : mesh_(std::move(mesh)), metrics_(std::move(metrics)), logs_(std::move(logs)) {}
+
+  Mesh mesh_;
+  std::vector<Metric2> metrics_;
+  std::vector<Sym2> logs_;
+};
+
+}  // namespace amesh
