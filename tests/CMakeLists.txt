@@ -1,3 +1,4 @@
+add_subdirectory(fixtures)
 add_subdirectory(core)
 if(AMESH_BUILD_SERVICE)
   add_subdirectory(server)

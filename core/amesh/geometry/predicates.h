@@ -3,6 +3,7 @@
 // Robust geometric predicates. The sign is exact for every double input (CGAL's filtered
 // exact kernel behind this interface: interval arithmetic first, exact arithmetic only when
 // the filter cannot decide), so collinear and co-circular inputs give 0, never a wrong sign.
+// A non-finite coordinate (NaN, infinity) makes orient2d and incircle answer 0.
 //
 //   orient2d(a, b, c) > 0  <=>  a, b, c counter-clockwise
 //   incircle(a, b, c, d) > 0  <=>  d strictly inside the circle through CCW a, b, c
@@ -30,6 +31,19 @@ enum class SegmentIntersection {
 };
 
 // Exact classification of how the closed segments [p0, p1] and [q0, q1] meet.
+// Degenerate segments (p0 == p1) are points: kTouching when that point lies on the other.
 SegmentIntersection segment_intersection(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1);
+
+// -1, 0, +1 as a < b, a == b, a > b in lexicographic (x, then y) order (exact).
+int lex_compare(Vec2 a, Vec2 b);
+
+enum class PointInTriangle { kOutside, kOnBoundary, kInside };
+// Exact position of p relative to the closed triangle (a, b, c) of either orientation. A
+// degenerate (collinear) triangle has no inside: p is kOnBoundary when it lies on its edges.
+PointInTriangle point_in_triangle(Vec2 a, Vec2 b, Vec2 c, Vec2 p);
+
+// The point of [a, b] nearest to p (plain doubles). *t (when given) receives its parameter in
+// [0, 1] along a -> b; a point-like segment (a == b) answers a with t = 0.
+Vec2 closest_point_on_segment(Vec2 a, Vec2 b, Vec2 p, double* t = nullptr);
 
 }  // namespace amesh::geometry
