@@ -1,0 +1,71 @@
+// gRPC statuses with google.rpc details; the core -> gRPC status mapping.
+#include "amesh/server/grpc_status.h"
+
+#include "google/rpc/error_details.pb.h"
+#include "google/rpc/status.pb.h"
+
+namespace amesh::server {
+namespace {
+
+template <typename Detail>
+grpc::Status with_detail(grpc::StatusCode code, const std::string& message, const Detail& d) {
+  google::rpc::Status rich;
+  rich.set_code(static_cast<int>(code));
+  rich.set_message(message);
+  rich.add_details()->PackFrom(d);
+  return grpc::Status(code, message, rich.SerializeAsString());
+}
+
+}  // namespace
+
+grpc::Status bad_request(const std::string& field, const std::string& description) {
+  google::rpc::BadRequest br;
+  auto* v = br.add_field_violations();
+  v->set_field(field);
+  v->set_description(description);
+  return with_detail(grpc::StatusCode::INVALID_ARGUMENT, field + ": " + description, br);
+}
+
+grpc::Status quota_failure(const std::string& subject, const std::string& message) {
+  google::rpc::QuotaFailure qf;
+  auto* v = qf.add_violations();
+  v->set_subject(subject);
+  v->set_description(message);
+  return with_detail(grpc::StatusCode::RESOURCE_EXHAUSTED, message, qf);
+}
+
+grpc::StatusCode to_grpc_code(StatusCode code) {
+  switch (code) {
+    case StatusCode::kOk:
+      return grpc::StatusCode::OK;
+    case StatusCode::kInvalidArgument:
+    case StatusCode::kParseError:
+      return grpc::StatusCode::INVALID_ARGUMENT;
+    case StatusCode::kNotFound:
+      return grpc::StatusCode::NOT_FOUND;
+    case StatusCode::kOutOfRange:
+      return grpc::StatusCode::OUT_OF_RANGE;
+    case StatusCode::kResourceExhausted:
+      return grpc::StatusCode::RESOURCE_EXHAUSTED;
+    case StatusCode::kCancelled:
+      return grpc::StatusCode::CANCELLED;
+    case StatusCode::kFailedPrecondition:
+      return grpc::StatusCode::FAILED_PRECONDITION;
+    case StatusCode::kUnimplemented:
+      return grpc::StatusCode::UNIMPLEMENTED;
+    case StatusCode::kIoError:
+    case StatusCode::kInternal:
+      return grpc::StatusCode::INTERNAL;
+  }
+  return grpc::StatusCode::UNKNOWN;
+}
+
+grpc::Status to_grpc(const Status& status, const std::string& field) {
+  if (status.ok()) return grpc::Status::OK;
+  const grpc::StatusCode code = to_grpc_code(status.code());
+  if (code == grpc::StatusCode::INVALID_ARGUMENT) return bad_request(field, status.message());
+  if (code == grpc::StatusCode::RESOURCE_EXHAUSTED) return quota_failure(field, status.message());
+  return grpc::Status(code, status.message());
+}
+
+}  // namespace amesh::server

@@ -1,0 +1,459 @@
+// The per-request pipeline: upload -> core input -> amesh::adapt -> transfer -> events.
+#include "amesh/server/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "amesh/generate/domain.h"
+#include "amesh/mesh/mesh.h"
+#include "amesh/metric/analytic_field.h"
+#include "amesh/metric/background_field.h"
+#include "amesh/metric/hessian.h"
+#include "amesh/server/grpc_status.h"
+
+namespace amesh::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The core's message names what is wrong; pick the request field it most likely refers to.
+std::string field_of_background_error(const Status& st) {
+  const std::string& m = st.message();
+  if (m.rfind("metric", 0) == 0 || m.find("metric at vertex") != std::string::npos) return "metric";
+  return "triangles";
+}
+
+// The sent mesh in the core's layout (indices were range-checked by the assembler).
+Mesh to_core_mesh(Upload& up) {
+  Mesh m;
+  const std::size_t nv = up.xy.size() / 2;
+  m.xy.resize(nv);
+  for (std::size_t i = 0; i < nv; ++i) m.xy[i] = Vec2{up.xy[2 * i], up.xy[2 * i + 1]};
+  m.vertex_ref = std::move(up.vertex_refs);
+  const std::size_t nt = up.triangles.size() / 3;
+  m.tri.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int j = 0; j < 3; ++j) m.tri[t][j] = static_cast<Index>(up.triangles[3 * t + j]);
+  m.tri_ref = std::move(up.triangle_refs);
+  const std::size_t ne = up.boundary_edges.size() / 2;
+  m.edge.resize(ne);
+  for (std::size_t e = 0; e < ne; ++e)
+    for (int j = 0; j < 2; ++j) m.edge[e][j] = static_cast<Index>(up.boundary_edges[2 * e + j]);
+  m.edge_ref = std::move(up.boundary_edge_refs);
+  m.corners.reserve(up.corners.size());
+  for (std::uint32_t c : up.corners) m.corners.push_back(static_cast<Index>(c));
+  std::vector<double>().swap(up.xy);
+  std::vector<std::uint32_t>().swap(up.triangles);
+  std::vector<std::uint32_t>().swap(up.boundary_edges);
+  return m;
+}
+
+// Only the vertices and triangles (a background mesh for a field or for transfer).
+Mesh triangles_only(const Mesh& m) {
+  Mesh b;
+  b.xy = m.xy;
+  b.tri = m.tri;
+  return b;
+}
+
+// P1 interpolation of `values` (on bg's vertices) at every vertex of `mesh`; points outside the
+// background take the value at the nearest boundary point.
+grpc::Status transfer_field(const Mesh& bg, const std::vector<double>& values, const Mesh& mesh,
+                            const CancelFn& cancel, std::vector<double>* out) {
+  out->resize(static_cast<std::size_t>(mesh.num_vertices()));
+  Index hint = kNone;
+  for (Index v = 0; v < mesh.num_vertices(); ++v) {
+    if ((v & 4095) == 0 && cancel && cancel())
+      return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled during field transfer");
+    Location loc = locate(bg, mesh.xy[static_cast<std::size_t>(v)], hint);
+    if (!loc.inside() && loc.nearest_triangle != kNone) {
+      Location on = locate(bg, loc.nearest_point, loc.nearest_triangle);
+      if (on.inside()) {
+        loc = on;
+      } else {
+        loc.triangle = loc.nearest_triangle;
+        loc.bary = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+      }
+    }
+    if (!loc.inside())
+      return grpc::Status(grpc::StatusCode::INTERNAL,
+                          fmt::format("field transfer: vertex {} could not be located", v));
+    hint = loc.triangle;
+    const auto& t = bg.tri[static_cast<std::size_t>(loc.triangle)];
+    double s = 0.0;
+    for (int j = 0; j < 3; ++j) s += loc.bary[j] * values[static_cast<std::size_t>(t[j])];
+    (*out)[static_cast<std::size_t>(v)] = s;
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+AdaptOptions to_core_options(const v1::AdaptOptions& o, const Limits& limits) {
+  AdaptOptions a;
+  a.placement = o.placement() == v1::PLACEMENT_ADVANCING_FRONT ? Placement::kAdvancingFront
+                                                               : Placement::kAdvancingPoint;
+  a.aligned = o.has_aligned() ? o.aligned() : true;
+  a.smoothing = o.has_smoothing() ? o.smoothing() : true;
+  a.quad_dominant = o.quad_dominant();
+  a.gradation = o.gradation();
+  a.hmin = o.hmin();
+  a.hmax = o.hmax();
+  std::uint64_t cap = limits.max_vertices;
+  if (o.max_vertices() > 0) cap = std::min<std::uint64_t>(cap, o.max_vertices());
+  a.max_vertices = static_cast<std::int64_t>(
+      std::min<std::uint64_t>(cap, static_cast<std::uint64_t>(std::numeric_limits<Index>::max())));
+  if (o.corner_angle_deg() > 0) a.corner_angle_deg = o.corner_angle_deg();
+  a.compute_report = !o.skip_report();
+  return a;
+}
+
+grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt,
+                     const ProgressFn& progress, const CancelFn& cancel, JobOutput* out) {
+  Upload up = std::move(upload);
+  const v1::AdaptHeader header = up.header;
+  out->request_id = header.request_id();
+  out->output_chunk_bytes = up.output_chunk_bytes;
+  out->skip_report = header.options().skip_report();
+
+  const auto t_prepare = Clock::now();
+  Mesh mesh = to_core_mesh(up);
+  if (mesh.edge.empty() && mesh.tri.empty())
+    return bad_request("boundary_edges",
+                       "no boundary: send boundary edges (a PSLG) or triangles (whose free edges "
+                       "are the boundary)");
+  Expected<Domain> domain = Domain::from_mesh_boundary(mesh);
+  if (!domain) return to_grpc(domain.status(), "boundary_edges");
+  AMESH_GRPC_RETURN_IF_ERROR(to_grpc(domain->validate(), "boundary_edges"));
+
+  AdaptInput input;
+  input.domain = std::move(*domain);
+  std::shared_ptr<const BackgroundField> background;
+  const v1::MetricSource& ms = header.metric();
+  if (ms.has_analytic()) {
+    const std::map<std::string, double> params(ms.analytic().params().begin(),
+                                               ms.analytic().params().end());
+    auto field = make_analytic_field(ms.analytic().name(), params);
+    if (!field) return to_grpc(field.status(), "header.metric.analytic");
+    input.metric = *field;
+  } else {
+    std::vector<Metric2> metrics;
+    if (ms.has_per_vertex()) {
+      metrics.reserve(up.metric.size() / 3);
+      for (std::size_t v = 0; v + 2 < up.metric.size(); v += 3)
+        metrics.emplace_back(up.metric[v], up.metric[v + 1], up.metric[v + 2]);
+      std::vector<double>().swap(up.metric);
+    } else {
+      const v1::FieldMetric& f = ms.from_field();
+      int fi = 0;
+      while (fi < header.field_names_size() && header.field_names(fi) != f.field()) ++fi;
+      if (fi == header.field_names_size())
+        return bad_request("header.metric.from_field.field", "unknown field");
+      LpMetricOptions lp;
+      if (f.norm() > 0) lp.p = f.norm();
+      if (f.complexity() > 0) lp.complexity = f.complexity();
+      if (f.hmin() > 0) lp.hmin = f.hmin();
+      if (f.hmax() > 0) lp.hmax = f.hmax();
+      if (f.max_anisotropy() > 0) lp.max_anisotropy = f.max_anisotropy();
+      auto lpm = lp_metric(mesh, up.fields[static_cast<std::size_t>(fi)], lp);
+      if (!lpm) return to_grpc(lpm.status(), "header.metric.from_field");
+      metrics = std::move(*lpm);
+    }
+    auto bg = BackgroundField::create(triangles_only(mesh), std::move(metrics));
+    if (!bg) return to_grpc(bg.status(), field_of_background_error(bg.status()));
+    background = *bg;
+    input.metric = background;
+  }
+
+  // The background mesh with adjacency, for the transfer.
+  std::shared_ptr<const Mesh> transfer_mesh;
+  if (header.transfer_fields_size() > 0) {
+    if (background) {
+      transfer_mesh = std::shared_ptr<const Mesh>(background, &background->mesh());
+    } else {
+      auto m = std::make_shared<Mesh>(triangles_only(mesh));
+      AMESH_GRPC_RETURN_IF_ERROR(to_grpc(build_adjacency(*m), "triangles"));
+      transfer_mesh = m;
+    }
+  }
+  out->server_timings.push_back({"server.prepare", since(t_prepare)});
+
+  const auto t_adapt = Clock::now();
+  Expected<AdaptResult> r =
+      adapt(input, to_core_options(header.options(), limits), progress, cancel);
+  if (!r) return to_grpc(r.status(), "request");
+  out->result = std::move(*r);
+  out->server_timings.push_back({"server.adapt", since(t_adapt)});
+
+  if (header.transfer_fields_size() > 0) {
+    const auto t_transfer = Clock::now();
+    for (const std::string& name : header.transfer_fields()) {
+      int fi = 0;
+      while (fi < header.field_names_size() && header.field_names(fi) != name) ++fi;
+      TransferredField tf{name, {}};
+      AMESH_GRPC_RETURN_IF_ERROR(transfer_field(*transfer_mesh,
+                                                up.fields[static_cast<std::size_t>(fi)],
+                                                out->result.mesh, cancel, &tf.values));
+      out->fields.push_back(std::move(tf));
+    }
+    out->server_timings.push_back({"server.transfer", since(t_transfer)});
+  }
+  return grpc::Status::OK;
+}
+
+namespace {
+
+// Fills MeshChunk events up to `budget` bytes each, section after section.
+class MeshChunker {
+ public:
+  MeshChunker(std::size_t budget, const std::function<bool(const v1::AdaptEvent&)>& sink,
+              std::uint64_t* bytes)
+      : budget_(budget), sink_(sink), bytes_(bytes) {
+    chunk_ = ev_.mutable_mesh();
+  }
+
+  // Emits n elements of `per` bytes each; add(chunk, first, count) appends a slice.
+  template <typename Add>
+  bool section(std::size_t n, std::size_t per, Add add) {
+    std::size_t i = 0;
+    while (i < n) {
+      std::size_t room = (budget_ - std::min(budget_, used_)) / per;
+      if (room == 0) {
+        if (!flush()) return false;
+        room = std::max<std::size_t>(1, budget_ / per);
+      }
+      const std::size_t k = std::min(room, n - i);
+      add(*chunk_, i, k);
+      used_ += k * per;
+      i += k;
+    }
+    return true;
+  }
+
+  bool flush() {
+    if (used_ == 0) return true;
+    *bytes_ += ev_.ByteSizeLong();
+    const bool ok = sink_(ev_);
+    ev_.Clear();
+    chunk_ = ev_.mutable_mesh();
+    used_ = 0;
+    return ok;
+  }
+
+ private:
+  std::size_t budget_;
+  const std::function<bool(const v1::AdaptEvent&)>& sink_;
+  std::uint64_t* bytes_;
+  v1::AdaptEvent ev_;
+  v1::MeshChunk* chunk_ = nullptr;
+  std::size_t used_ = 0;
+};
+
+template <typename Repeated, typename Vec>
+void add_refs(Repeated* dst, const Vec& refs, std::size_t i, std::size_t k) {
+  if (refs.empty()) return;
+  dst->Add(refs.begin() + static_cast<std::ptrdiff_t>(i),
+           refs.begin() + static_cast<std::ptrdiff_t>(i + k));
+}
+
+}  // namespace
+
+bool emit_events(JobOutput& out, const std::function<bool(const v1::AdaptEvent&)>& sink) {
+  const auto t0 = Clock::now();
+  const Mesh& m = out.result.mesh;
+  std::uint64_t& bytes = out.bytes_out;
+  auto send = [&](const v1::AdaptEvent& e) {
+    bytes += e.ByteSizeLong();
+    return sink(e);
+  };
+
+  // Refs arrays that are not one per element are not sent (the core promises one or none).
+  const bool vref = m.vertex_ref.size() == m.xy.size() && !m.xy.empty();
+  const bool tref = m.tri_ref.size() == m.tri.size() && !m.tri.empty();
+  const bool qref = m.quad_ref.size() == m.quad.size() && !m.quad.empty();
+  const bool eref = m.edge_ref.size() == m.edge.size() && !m.edge.empty();
+
+  {
+    v1::AdaptEvent ev;
+    v1::AdaptResult* r = ev.mutable_result();
+    r->set_request_id(out.request_id);
+    r->set_num_vertices(m.xy.size());
+    r->set_num_triangles(m.tri.size());
+    r->set_num_quads(m.quad.size());
+    r->set_num_boundary_edges(m.edge.size());
+    r->set_num_corners(m.corners.size());
+    for (const TransferredField& f : out.fields) r->add_field_names(f.name);
+    for (const std::string& w : out.result.warnings) r->add_warnings(w);
+    if (!send(ev)) return false;
+  }
+
+  const std::size_t budget = out.output_chunk_bytes;
+  MeshChunker ch(budget, sink, &bytes);
+  const std::vector<std::int32_t> none;
+  if (!ch.section(m.xy.size(), 16 + (vref ? 10 : 0),
+                  [&](v1::MeshChunk& c, std::size_t i, std::size_t k) {
+                    auto* xy = c.mutable_xy();
+                    xy->Reserve(xy->size() + static_cast<int>(2 * k));
+                    for (std::size_t v = i; v < i + k; ++v) {
+                      xy->AddAlreadyReserved(m.xy[v].x);
+                      xy->AddAlreadyReserved(m.xy[v].y);
+                    }
+                    if (vref) add_refs(c.mutable_vertex_refs(), m.vertex_ref, i, k);
+                  }))
+    return false;
+  if (!ch.section(m.tri.size(), 15 + (tref ? 10 : 0),
+                  [&](v1::MeshChunk& c, std::size_t i, std::size_t k) {
+                    auto* t = c.mutable_triangles();
+                    t->Reserve(t->size() + static_cast<int>(3 * k));
+                    for (std::size_t e = i; e < i + k; ++e)
+                      for (Index v : m.tri[e]) t->AddAlreadyReserved(static_cast<std::uint32_t>(v));
+                    if (tref) add_refs(c.mutable_triangle_refs(), m.tri_ref, i, k);
+                  }))
+    return false;
+  if (!ch.section(m.quad.size(), 20 + (qref ? 10 : 0),
+                  [&](v1::MeshChunk& c, std::size_t i, std::size_t k) {
+                    auto* q = c.mutable_quads();
+                    q->Reserve(q->size() + static_cast<int>(4 * k));
+                    for (std::size_t e = i; e < i + k; ++e)
+                      for (Index v : m.quad[e])
+                        q->AddAlreadyReserved(static_cast<std::uint32_t>(v));
+                    if (qref) add_refs(c.mutable_quad_refs(), m.quad_ref, i, k);
+                  }))
+    return false;
+  if (!ch.section(m.edge.size(), 10 + (eref ? 10 : 0),
+                  [&](v1::MeshChunk& c, std::size_t i, std::size_t k) {
+                    auto* be = c.mutable_boundary_edges();
+                    be->Reserve(be->size() + static_cast<int>(2 * k));
+                    for (std::size_t e = i; e < i + k; ++e)
+                      for (Index v : m.edge[e])
+                        be->AddAlreadyReserved(static_cast<std::uint32_t>(v));
+                    if (eref) add_refs(c.mutable_boundary_edge_refs(), m.edge_ref, i, k);
+                  }))
+    return false;
+  if (!ch.section(m.corners.size(), 5, [&](v1::MeshChunk& c, std::size_t i, std::size_t k) {
+        for (std::size_t e = i; e < i + k; ++e)
+          c.add_corners(static_cast<std::uint32_t>(m.corners[e]));
+      }))
+    return false;
+  if (!ch.flush()) return false;
+
+  for (const TransferredField& f : out.fields) {
+    const std::size_t step = std::max<std::size_t>(1, budget / 8);
+    for (std::size_t i = 0; i < f.values.size(); i += step) {
+      v1::AdaptEvent ev;
+      v1::FieldChunk* c = ev.mutable_field();
+      c->set_name(f.name);
+      const std::size_t end = std::min(f.values.size(), i + step);
+      c->mutable_values()->Add(f.values.begin() + static_cast<std::ptrdiff_t>(i),
+                               f.values.begin() + static_cast<std::ptrdiff_t>(end));
+      if (!send(ev)) return false;
+    }
+  }
+
+  v1::AdaptEvent ev;
+  v1::QualityReport* rep = ev.mutable_report();
+  if (out.skip_report) {
+    rep->set_vertices(m.xy.size());
+    rep->set_triangles(m.tri.size());
+    rep->set_quads(m.quad.size());
+    rep->set_boundary_edges(m.edge.size());
+  } else {
+    to_proto(out.result.report, rep);
+  }
+  rep->clear_timings();
+  const auto& core_timings =
+      out.result.timings.empty() ? out.result.report.timings : out.result.timings;
+  for (const StageTiming& t : core_timings) {
+    auto* pt = rep->add_timings();
+    pt->set_stage(t.stage);
+    pt->set_seconds(t.seconds);
+  }
+  for (const StageTiming& t : out.server_timings) {
+    auto* pt = rep->add_timings();
+    pt->set_stage(t.stage);
+    pt->set_seconds(t.seconds);
+  }
+  auto* st = rep->add_timings();
+  st->set_stage("server.stream");
+  st->set_seconds(since(t0));
+  return send(ev);
+}
+
+void to_proto(const QualityReport& r, v1::QualityReport* p) {
+  auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(std::max<std::int64_t>(v, 0)); };
+  p->set_vertices(u(r.vertices));
+  p->set_triangles(u(r.triangles));
+  p->set_quads(u(r.quads));
+  p->set_edges(u(r.edges));
+  p->set_boundary_edges(u(r.boundary_edges));
+
+  auto* v = p->mutable_validity();
+  v->set_ok(r.validity.ok);
+  v->set_orientation_consistent(r.validity.orientation_consistent);
+  v->set_n_pos(u(r.validity.n_pos));
+  v->set_n_neg(u(r.validity.n_neg));
+  v->set_n_zero_area(u(r.validity.n_zero_area));
+  v->set_area_sum(r.validity.area_sum);
+  v->set_duplicate_vertices(u(r.validity.duplicate_vertices));
+  v->set_unused_vertices(u(r.validity.unused_vertices));
+  v->set_nonmanifold_edges(u(r.validity.nonmanifold_edges));
+  v->set_min_abs_area(r.validity.min_abs_area);
+  v->set_first_problem(r.validity.first_problem);
+  v->set_domain_area(r.validity.domain_area);
+  v->set_area_ok(r.validity.area_ok);
+  v->set_bad_indices(u(r.validity.bad_indices));
+
+  auto* a = p->mutable_angles();
+  for (std::int64_t c : r.angles.hist10) a->add_hist10(u(c));
+  a->set_pct_gt120(r.angles.pct_gt120);
+  a->set_pct_gt150(r.angles.pct_gt150);
+  a->set_pct_gt160(r.angles.pct_gt160);
+  a->set_pct_70_100(r.angles.pct_70_100);
+  a->set_min(r.angles.min);
+  a->set_max(r.angles.max);
+
+  auto* e = p->mutable_edge_length();
+  e->set_n(u(r.edge_length.n));
+  e->set_mean(r.edge_length.mean);
+  e->set_median(r.edge_length.median);
+  e->set_min(r.edge_length.min);
+  e->set_max(r.edge_length.max);
+  e->set_std(r.edge_length.std);
+  e->set_pct_unit(r.edge_length.pct_unit);
+  e->set_pct_lt_half(r.edge_length.pct_lt_half);
+  e->set_pct_gt_2(r.edge_length.pct_gt_2);
+
+  auto* q = p->mutable_quality();
+  q->set_mean(r.quality.mean);
+  q->set_min(r.quality.min);
+  q->set_median(r.quality.median);
+  q->set_pct_lt_half(r.quality.pct_lt_half);
+  q->set_pct_lt_08(r.quality.pct_lt_08);
+
+  auto* al = p->mutable_alignment();
+  al->set_n_aniso_edges(u(r.alignment.n_aniso_edges));
+  al->set_pct_aniso_edges(r.alignment.pct_aniso_edges);
+  al->set_mean_dev_deg(r.alignment.mean_dev_deg);
+  al->set_median_dev_deg(r.alignment.median_dev_deg);
+  al->set_pct_within_10deg(r.alignment.pct_within_10deg);
+
+  for (const StageTiming& t : r.timings) {
+    auto* pt = p->add_timings();
+    pt->set_stage(t.stage);
+    pt->set_seconds(t.seconds);
+  }
+  p->set_metric(r.metric);
+  p->set_compute_seconds(r.compute_seconds);
+}
+
+}  // namespace amesh::server
