@@ -120,8 +120,11 @@ EdgeTable unique_edges(const Mesh& mesh) {
       key[fill[lo]++] = 2u * hi + (a > b ? 1u : 0u);
     });
   }
-  out.edges.reserve(nh / 2 + 16);
-  out.count.reserve(nh / 2 + 16);
+  // Interior edges take two half-edges, boundary ones one: ~nh / 2 plus a boundary margin.
+  const std::size_t guess = nh / 2 + nh / 32 + 64;
+  out.edges.reserve(guess);
+  out.count.reserve(guess);
+  out.reversed.reserve(guess);
   for (std::size_t v = 0; v < nv; ++v) {
     auto* first = key.data() + offsets[v];
     auto* last = key.data() + offsets[v + 1];

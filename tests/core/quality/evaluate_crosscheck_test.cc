@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "amesh/metric/analytic_field.h"
 #include "amesh/quality/quality_report.h"
 #include "quality_test_util.h"
 
@@ -54,9 +55,13 @@ void expect_close(const json& py, double ours, const std::string& what) {
       << what << ": evaluate.py " << p << " vs amesh " << ours;
 }
 
-// Runs evaluate.py on `mesh` for `case_name` and compares every shared figure.
-void cross_check(const Mesh& mesh, const MetricField& field, const std::string& case_name,
-                 const std::string& tag) {
+// Compares every figure evaluate.py and compute_quality share.
+void compare(const json& py, const Mesh& mesh, const MetricField& field);
+
+// Runs evaluate.py on `mesh` for `case_name` and compares every shared figure with the
+// report computed with each of `fields`.
+void cross_check(const Mesh& mesh, std::initializer_list<const MetricField*> fields,
+                 const std::string& case_name, const std::string& tag) {
   std::string why;
   if (!evaluator_available(why)) GTEST_SKIP() << why;
   const fs::path dir =
@@ -71,7 +76,13 @@ void cross_check(const Mesh& mesh, const MetricField& field, const std::string& 
   std::ifstream f(out_path);
   const json py = json::parse(f);
   fs::remove_all(dir);
+  for (const MetricField* field : fields) {
+    SCOPED_TRACE(field->describe());
+    compare(py, mesh, *field);
+  }
+}
 
+void compare(const json& py, const Mesh& mesh, const MetricField& field) {
   const QualityReport r = compute_quality(mesh, field);
   // Our JSON carries the same keys for the same figures: compare key by key.
   const json ours = json::parse(to_json(r));
@@ -125,16 +136,19 @@ TEST(QualityCrossCheck, ChiOnJitteredMixedMeshAgreesWithEvaluatePy) {
   if (!evaluator_available(why)) GTEST_SKIP() << why;
   // 80x80 cells, jittered, 15% quads: triangles of every shape, many anisotropic edges.
   const Mesh m = testing_util::jittered_square(80, 0.35, 0.15, 11);
-  const testing_util::ChiField field(calibrated_eps("chi"));
-  cross_check(m, field, "chi", "chi_mixed");
+  auto chi = make_analytic_field("chi");
+  ASSERT_TRUE(chi) << chi.status().to_string();
+  const testing_util::ChiField own(calibrated_eps("chi"));
+  cross_check(m, {chi->get(), &own}, "chi", "chi_mixed");
 }
 
 TEST(QualityCrossCheck, ChiOnFineTriangleMeshAgreesWithEvaluatePy) {
   std::string why;
   if (!evaluator_available(why)) GTEST_SKIP() << why;
   const Mesh m = testing_util::jittered_square(150, 0.45, 0.0, 23);
-  const testing_util::ChiField field(calibrated_eps("chi"));
-  cross_check(m, field, "chi", "chi_tri");
+  auto chi = make_analytic_field("chi");
+  ASSERT_TRUE(chi) << chi.status().to_string();
+  cross_check(m, {chi->get()}, "chi", "chi_tri");
 }
 
 }  // namespace
