@@ -1,9 +1,9 @@
 // File: amesh/mesh/locate.cc
 //
-// locate(): a remembering stochastic visibility walk (Devillers, Pion & Teillaud 2002) with
-// exact orientation tests. Each step crosses an edge that separates the current triangle from
-// p, never the edge it came through, trying the edges in a pseudo-random rotation so that
-// the walk cannot cycle for ever on non-Delaunay meshes. The walk is bounded; when it leaves
+// locate() and Locator. locate(): a remembering stochastic visibility walk (Devillers, Pion &
+// Teillaud 2002) with exact orientation tests. Each step crosses an edge that separates the current
+// triangle from p, never the edge it came through, trying the edges in a pseudo-random rotation so
+// that the walk cannot cycle for ever on non-Delaunay meshes. The walk is bounded; when it leaves
 // the mesh through a boundary edge (a concave boundary or a point outside) or exhausts the
 // bound, a scan of every triangle answers exactly. No allocation on any path.
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "amesh/geometry/predicates.h"
+#include "amesh/mesh/locator.h"
 #include "amesh/mesh/mesh.h"
 
 namespace amesh {
@@ -98,20 +99,16 @@ Location scan(const Mesh& m, Vec2 p) {
   return loc;
 }
 
-}  // namespace
-
-Location locate(const Mesh& mesh, Vec2 p, Index hint) {
+// The walk; true with *out filled when it found the triangle containing p, false when it left
+// the mesh, exhausted its step bound or met a bad index.
+bool walk(const Mesh& mesh, Vec2 p, Index hint, Location* out) {
   const Index nt = mesh.num_triangles();
-  if (nt == 0 || !is_finite(p)) return Location{};
-  if (mesh.tri_nbr.size() != mesh.tri.size() || mesh.tri_nbr_edge.size() != mesh.tri.size()) {
-    return scan(mesh, p);
-  }
   Index t = (hint >= 0 && hint < nt) ? hint : 0;
   int from = -1;  // local edge of t we entered through
   std::uint32_t rng = 0x9E3779B9u ^ static_cast<std::uint32_t>(t);
   const std::int64_t max_steps = static_cast<std::int64_t>(nt) + 64;
   for (std::int64_t step = 0; step < max_steps; ++step) {
-    if (!tri_ok(mesh, t)) return scan(mesh, p);
+    if (!tri_ok(mesh, t)) return false;
     const auto& v = mesh.tri[t];
     const Vec2 x[3] = {mesh.xy[v[0]], mesh.xy[v[1]], mesh.xy[v[2]]};
     rng = rng * 1664525u + 1013904223u;
@@ -125,15 +122,209 @@ Location locate(const Mesh& mesh, Vec2 p, Index hint) {
         break;
       }
     }
-    if (cross_edge < 0) return inside_location(mesh, t, p);
+    if (cross_edge < 0) {
+      *out = inside_location(mesh, t, p);
+      return true;
+    }
     const Index next = mesh.tri_nbr[t][cross_edge];
-    if (next == kNone) break;  // left the mesh: concave boundary or p outside
+    if (next == kNone) return false;  // left the mesh: concave boundary or p outside
     const int next_from = mesh.tri_nbr_edge[t][cross_edge];
-    if (next_from < 0 || next_from > 2) break;
+    if (next_from < 0 || next_from > 2) return false;
     from = next_from;
     t = next;
   }
+  return false;
+}
+
+bool has_walk_adjacency(const Mesh& mesh) {
+  return mesh.tri_nbr.size() == mesh.tri.size() && mesh.tri_nbr_edge.size() == mesh.tri.size();
+}
+
+}  // namespace
+
+Location locate(const Mesh& mesh, Vec2 p, Index hint) {
+  if (mesh.tri.empty() || !is_finite(p)) return Location{};
+  Location loc;
+  if (has_walk_adjacency(mesh) && walk(mesh, p, hint, &loc)) return loc;
   return scan(mesh, p);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Locator
+
+namespace {
+
+// Cells of the grid that the segment [a, b] meets (pieces of length <= cell, their boxes).
+template <typename F>
+void for_segment_cells(Vec2 a, Vec2 b, double cell, const F& cells_of_box) {
+  const double len = norm(b - a);
+  const int pieces = static_cast<int>(std::clamp(std::ceil(len / cell), 1.0, 1e6));
+  for (int k = 0; k < pieces; ++k) {
+    const Vec2 u = a + (b - a) * (static_cast<double>(k) / pieces);
+    const Vec2 w = a + (b - a) * (static_cast<double>(k + 1) / pieces);
+    cells_of_box(Vec2{std::min(u.x, w.x), std::min(u.y, w.y)},
+                 Vec2{std::max(u.x, w.x), std::max(u.y, w.y)});
+  }
+}
+
+}  // namespace
+
+std::size_t Locator::cell_of(Vec2 p, int& ix, int& iy) const {
+  const double fx = std::floor((p.x - lo_.x) / cell_);
+  const double fy = std::floor((p.y - lo_.y) / cell_);
+  ix = static_cast<int>(std::clamp(fx, 0.0, static_cast<double>(nx_ - 1)));
+  iy = static_cast<int>(std::clamp(fy, 0.0, static_cast<double>(ny_ - 1)));
+  return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) +
+         static_cast<std::size_t>(ix);
+}
+
+Locator Locator::build(const Mesh& mesh) {
+  Locator g;
+  const Index nt = mesh.num_triangles();
+  if (nt == 0) return g;
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  std::vector<char> good(nt, 0);
+  for (Index t = 0; t < nt; ++t) {
+    if (!tri_ok(mesh, t)) continue;
+    const auto& v = mesh.tri[t];
+    const Vec2 a = mesh.xy[v[0]], b = mesh.xy[v[1]], c = mesh.xy[v[2]];
+    if (!is_finite(a) || !is_finite(b) || !is_finite(c)) continue;
+    good[t] = 1;
+    x0 = std::min({x0, a.x, b.x, c.x});
+    y0 = std::min({y0, a.y, b.y, c.y});
+    x1 = std::max({x1, a.x, b.x, c.x});
+    y1 = std::max({y1, a.y, b.y, c.y});
+  }
+  if (!(x0 <= x1)) return g;  // nothing usable: locate() answers
+  const double w = x1 - x0, h = y1 - y0;
+  double cell = std::sqrt(w * h / static_cast<double>(nt));
+  cell = std::max({cell, std::max(w, h) / static_cast<double>(nt) / 4.0, std::max(w, h) / 65536.0});
+  if (!(cell > 0.0) || !std::isfinite(cell)) cell = 1.0;
+  g.num_triangles_ = nt;
+  g.lo_ = {x0, y0};
+  g.hi_ = {x1, y1};
+  g.cell_ = cell;
+  g.nx_ = std::max(1, static_cast<int>(std::ceil(w / cell)));
+  g.ny_ = std::max(1, static_cast<int>(std::ceil(h / cell)));
+  const std::size_t ncell = static_cast<std::size_t>(g.nx_) * static_cast<std::size_t>(g.ny_);
+  const bool adj = mesh.tri_nbr.size() == mesh.tri.size();
+
+  // Two passes (count, fill) over the same registrations build each CSR.
+  const auto boxes = [&](auto&& add_tri, auto&& add_edge) {
+    for (Index t = 0; t < nt; ++t) {
+      if (!good[t]) continue;
+      const auto& v = mesh.tri[t];
+      const Vec2 a = mesh.xy[v[0]], b = mesh.xy[v[1]], c = mesh.xy[v[2]];
+      int ix0, iy0, ix1, iy1;
+      g.cell_of({std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y})}, ix0, iy0);
+      g.cell_of({std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y})}, ix1, iy1);
+      for (int iy = iy0; iy <= iy1; ++iy) {
+        for (int ix = ix0; ix <= ix1; ++ix) add_tri(static_cast<std::size_t>(iy) * g.nx_ + ix, t);
+      }
+      for (int j = 0; j < 3; ++j) {
+        if (adj && mesh.tri_nbr[t][j] != kNone) continue;
+        const Vec2 p = mesh.xy[v[kTriEdge[j][0]]], q = mesh.xy[v[kTriEdge[j][1]]];
+        std::size_t last = static_cast<std::size_t>(-1);
+        for_segment_cells(p, q, cell, [&](Vec2 blo, Vec2 bhi) {
+          int ax, ay, bx, by;
+          g.cell_of(blo, ax, ay);
+          g.cell_of(bhi, bx, by);
+          for (int iy = ay; iy <= by; ++iy) {
+            for (int ix = ax; ix <= bx; ++ix) {
+              const std::size_t cc = static_cast<std::size_t>(iy) * g.nx_ + ix;
+              if (cc == last) continue;  // consecutive pieces in the same cell
+              last = cc;
+              add_edge(cc, 3 * t + j);
+            }
+          }
+        });
+      }
+    }
+  };
+  g.tri_start_.assign(ncell + 1, 0);
+  g.edge_start_.assign(ncell + 1, 0);
+  boxes([&](std::size_t c, Index) { ++g.tri_start_[c + 1]; },
+        [&](std::size_t c, Index) { ++g.edge_start_[c + 1]; });
+  for (std::size_t c = 0; c < ncell; ++c) {
+    g.tri_start_[c + 1] += g.tri_start_[c];
+    g.edge_start_[c + 1] += g.edge_start_[c];
+  }
+  g.tri_list_.resize(static_cast<std::size_t>(g.tri_start_.back()));
+  g.edge_list_.resize(static_cast<std::size_t>(g.edge_start_.back()));
+  std::vector<Index> tf(g.tri_start_.begin(), g.tri_start_.end() - 1);
+  std::vector<Index> ef(g.edge_start_.begin(), g.edge_start_.end() - 1);
+  boxes([&](std::size_t c, Index t) { g.tri_list_[tf[c]++] = t; },
+        [&](std::size_t c, Index e) { g.edge_list_[ef[c]++] = e; });
+  return g;
+}
+
+Location Locator::locate(const Mesh& mesh, Vec2 p, Index hint) const {
+  if (num_triangles_ == 0 || mesh.num_triangles() != num_triangles_) {
+    return amesh::locate(mesh, p, hint);
+  }
+  if (!is_finite(p)) return Location{};
+  Location loc;
+  if (has_walk_adjacency(mesh) && walk(mesh, p, hint, &loc)) return loc;
+  int ci, cj;
+  const std::size_t c = cell_of(p, ci, cj);
+  if (p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y) {
+    for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
+      const Index t = tri_list_[k];
+      if (!tri_ok(mesh, t)) continue;
+      const auto& v = mesh.tri[t];
+      const Vec2 a = mesh.xy[v[0]], b = mesh.xy[v[1]], d = mesh.xy[v[2]];
+      if (p.x < std::min({a.x, b.x, d.x}) || p.x > std::max({a.x, b.x, d.x}) ||
+          p.y < std::min({a.y, b.y, d.y}) || p.y > std::max({a.y, b.y, d.y})) {
+        continue;
+      }
+      if (orient2d(b, d, p) >= 0 && orient2d(d, a, p) >= 0 && orient2d(a, b, p) >= 0 &&
+          orient2d(a, b, d) > 0) {
+        return inside_location(mesh, t, p);
+      }
+    }
+  }
+  // Outside: rings of cells around p's (clamped) cell until no closer edge can exist. A cell
+  // r rings away is at least (r - 1) cells from p (also for p outside the grid: projecting p
+  // onto the grid's box brings it no farther from any point of the box).
+  double best = INFINITY;
+  const int rmax = std::max(nx_, ny_);
+  for (int r = 0; r <= rmax; ++r) {
+    if (best < INFINITY && r >= 1) {
+      const double bound = (r - 1) * cell_;
+      if (bound * bound > best) break;
+    }
+    const int i0 = ci - r, i1 = ci + r, j0 = cj - r, j1 = cj + r;
+    const auto visit = [&](int i, int j) {
+      if (i < 0 || i >= nx_ || j < 0 || j >= ny_) return;
+      const std::size_t cc = static_cast<std::size_t>(j) * nx_ + i;
+      for (Index k = edge_start_[cc]; k < edge_start_[cc + 1]; ++k) {
+        const Index e = edge_list_[k];
+        const Index t = e / 3;
+        if (!tri_ok(mesh, t)) continue;
+        const auto& v = mesh.tri[t];
+        const Vec2 a = mesh.xy[v[kTriEdge[e % 3][0]]];
+        const Vec2 b = mesh.xy[v[kTriEdge[e % 3][1]]];
+        const Vec2 q = geometry::closest_point_on_segment(a, b, p);
+        const double d = norm2(q - p);
+        if (d < best) {
+          best = d;
+          loc.nearest_triangle = t;
+          loc.nearest_point = q;
+        }
+      }
+    };
+    for (int i = std::max(i0, 0); i <= std::min(i1, nx_ - 1); ++i) {
+      visit(i, j0);
+      if (j1 != j0) visit(i, j1);
+    }
+    for (int j = std::max(j0 + 1, 0); j <= std::min(j1 - 1, ny_ - 1); ++j) {
+      visit(i0, j);
+      if (i1 != i0) visit(i1, j);
+    }
+  }
+  if (loc.nearest_triangle == kNone) return scan(mesh, p);
+  loc.triangle = kNone;
+  return loc;
 }
 
 }  // namespace amesh
