@@ -1,1 +1,7 @@
-# tests/server
+# tests/server: wire checks, the pipeline and the gRPC service in process, TLS/auth, a spawned
+# amesh-server process, and a Python client generated from the .proto.
+add_library(amesh_service_test_support STATIC support/test_support.cc)
+target_include_directories(amesh_service_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(amesh_service_test_support PUBLIC amesh_service amesh_client)
+
+amesh_test(upload_test upload_test.cc LIBS amesh_service_test_support)

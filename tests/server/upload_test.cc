@@ -1,0 +1,347 @@
+// UploadAssembler: every wire-level bad-input class gives the right code and names the field
+// (message and google.rpc details); a good upload survives chunking unchanged.
+#include "amesh/server/upload.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "amesh/client/error.h"
+#include "amesh/client/job.h"
+#include "support/test_support.h"
+
+namespace amesh::server {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+std::vector<v1::AdaptRequest> messages_of(const client::Job& job) {
+  std::vector<v1::AdaptRequest> out;
+  client::for_each_request(job, [&](const v1::AdaptRequest& m) {
+    out.push_back(m);
+    return true;
+  });
+  return out;
+}
+
+grpc::Status assemble(const std::vector<v1::AdaptRequest>& msgs, const Limits& limits = {},
+                      Upload* up = nullptr) {
+  UploadAssembler a(limits);
+  for (const auto& m : msgs) {
+    grpc::Status s = a.add(m);
+    if (!s.ok()) return s;
+  }
+  grpc::Status s = a.finish();
+  if (s.ok() && up) *up = a.take();
+  return s;
+}
+
+grpc::Status assemble(const client::Job& job, const Limits& limits = {}) {
+  return assemble(messages_of(job), limits);
+}
+
+// INVALID_ARGUMENT whose message starts with `field` and whose BadRequest names it.
+void expect_bad(const grpc::Status& s, const std::string& field, const std::string& words = {}) {
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_THAT(s.error_message(), StartsWith(field + ":"));
+  if (!words.empty()) {
+    EXPECT_THAT(s.error_message(), HasSubstr(words));
+  }
+  const client::Error e = client::Error::from_status(s);
+  ASSERT_EQ(e.violations.size(), 1u) << s.error_message();
+  EXPECT_EQ(e.violations[0].field, field);
+}
+
+TEST(Upload, GoodUploadSurvivesSmallChunks) {
+  client::Job job = testing::grid_job(20, 0.1);
+  job.mesh.vertex_refs.assign(job.mesh.num_vertices(), 7);
+  job.mesh.triangle_refs.assign(job.mesh.num_triangles(), -3);
+  job.fields.push_back({"u", std::vector<double>(job.mesh.num_vertices(), 0.25)});
+  job.header.add_transfer_fields("u");
+  job.upload_chunk_bytes = 1024;  // many chunks per array
+  const auto msgs = messages_of(job);
+  EXPECT_GT(msgs.size(), 20u);
+  for (const auto& m : msgs) EXPECT_LE(m.ByteSizeLong(), 1024u + 64u);
+  Upload up;
+  ASSERT_TRUE(assemble(msgs, {}, &up).ok());
+  EXPECT_EQ(up.xy, job.mesh.xy);
+  EXPECT_EQ(up.triangles, job.mesh.triangles);
+  EXPECT_EQ(up.boundary_edges, job.mesh.boundary_edges);
+  EXPECT_EQ(up.boundary_edge_refs, job.mesh.boundary_edge_refs);
+  EXPECT_EQ(up.corners, job.mesh.corners);
+  EXPECT_EQ(up.vertex_refs, job.mesh.vertex_refs);
+  EXPECT_EQ(up.triangle_refs, job.mesh.triangle_refs);
+  EXPECT_EQ(up.metric, job.metric);
+  ASSERT_EQ(up.fields.size(), 1u);
+  EXPECT_EQ(up.fields[0], job.fields[0].values);
+  EXPECT_EQ(up.output_chunk_bytes, Limits{}.default_output_chunk_bytes);
+}
+
+TEST(Upload, NoHeader) {
+  expect_bad(assemble(std::vector<v1::AdaptRequest>{}), "header", "no header");
+}
+
+TEST(Upload, HeaderNotFirst) {
+  auto msgs = messages_of(testing::square_job());
+  std::swap(msgs[0], msgs[1]);
+  expect_bad(assemble(msgs), "header", "first message must be the header, got vertices");
+}
+
+TEST(Upload, TwoHeaders) {
+  auto msgs = messages_of(testing::square_job());
+  msgs.push_back(msgs[0]);
+  expect_bad(assemble(msgs), "header", "second header");
+}
+
+TEST(Upload, EmptyMessage) {
+  auto msgs = messages_of(testing::square_job());
+  msgs.insert(msgs.begin() + 1, v1::AdaptRequest());
+  expect_bad(assemble(msgs), "payload", "message 2");
+}
+
+TEST(Upload, FewerVerticesThanAnnounced) {
+  auto msgs = messages_of(testing::square_job());
+  msgs[0].mutable_header()->set_num_vertices(5);
+  expect_bad(assemble(msgs), "vertices", "received 4 but header.num_vertices = 5");
+}
+
+TEST(Upload, MoreVerticesThanAnnounced) {
+  auto msgs = messages_of(testing::square_job());
+  msgs[0].mutable_header()->set_num_vertices(3);
+  expect_bad(assemble(msgs), "vertices", "more vertices than header.num_vertices = 3");
+}
+
+TEST(Upload, TrianglesDisagree) {
+  client::Job job = testing::grid_job(3, 0.5);
+  auto msgs = messages_of(job);
+  msgs[0].mutable_header()->set_num_triangles(job.mesh.num_triangles() + 1);
+  expect_bad(assemble(msgs), "triangles", "received 18 but header.num_triangles = 19");
+}
+
+TEST(Upload, OddCoordinateCount) {
+  auto msgs = messages_of(testing::square_job());
+  msgs[1].mutable_vertices()->add_xy(0.5);
+  expect_bad(assemble(msgs), "vertices.xy", "odd number of coordinates (9)");
+}
+
+TEST(Upload, NaNCoordinate) {
+  client::Job job = testing::square_job();
+  job.mesh.xy[5] = std::nan("");
+  expect_bad(assemble(job), "vertices.xy[5]", "NaN (vertex 2, y)");
+}
+
+TEST(Upload, InfiniteCoordinate) {
+  client::Job job = testing::square_job();
+  job.mesh.xy[2] = std::numeric_limits<double>::infinity();
+  expect_bad(assemble(job), "vertices.xy[2]", "infinite (vertex 1, x)");
+}
+
+TEST(Upload, TriangleIndexOutOfRange) {
+  client::Job job = testing::grid_job(2, 0.5);  // 9 vertices
+  job.mesh.triangles[7] = 9;
+  expect_bad(assemble(job), "triangles.vertices[7]",
+             "vertex index 9 out of range [0, 9) (triangle 2)");
+}
+
+TEST(Upload, DegenerateTriangle) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.mesh.triangles[4] = job.mesh.triangles[3];
+  expect_bad(assemble(job), "triangles.vertices[3]", "repeats a vertex");
+}
+
+TEST(Upload, BoundaryEdgeIndexOutOfRange) {
+  client::Job job = testing::square_job();
+  job.mesh.boundary_edges[3] = 4;
+  expect_bad(assemble(job), "boundary_edges.vertices[3]",
+             "vertex index 4 out of range [0, 4) (edge 1)");
+}
+
+TEST(Upload, ZeroLengthEdge) {
+  client::Job job = testing::square_job();
+  job.mesh.boundary_edges[1] = 0;
+  expect_bad(assemble(job), "boundary_edges.vertices[0]", "edge 0 starts and ends at vertex 0");
+}
+
+TEST(Upload, CornerOutOfRange) {
+  client::Job job = testing::square_job();
+  job.mesh.corners[2] = 40;
+  expect_bad(assemble(job), "corners.vertices[2]", "vertex index 40 out of range");
+}
+
+TEST(Upload, RefsCountMismatch) {
+  client::Job job = testing::square_job();
+  job.mesh.boundary_edge_refs.pop_back();
+  expect_bad(assemble(job), "boundary_edges.refs", "3 refs for 4 elements");
+}
+
+TEST(Upload, RefsInSomeChunksOnly) {
+  auto msgs = messages_of(testing::square_job());
+  // Split the vertex chunk in two: the first with refs, the second without.
+  v1::AdaptRequest a, b;
+  for (int i = 0; i < 4; ++i) a.mutable_vertices()->add_xy(msgs[1].vertices().xy(i));
+  a.mutable_vertices()->add_refs(1);
+  a.mutable_vertices()->add_refs(1);
+  for (int i = 4; i < 8; ++i) b.mutable_vertices()->add_xy(msgs[1].vertices().xy(i));
+  msgs[1] = a;
+  msgs.insert(msgs.begin() + 2, b);
+  expect_bad(assemble(msgs), "vertices.refs", "no refs but earlier chunks had");
+}
+
+TEST(Upload, NonSpdTensor) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.metric[3 * 4 + 0] = 1.0;
+  job.metric[3 * 4 + 1] = 2.0;  // det = 1 * 4 - 4 = 0... make it indefinite
+  job.metric[3 * 4 + 2] = 1.0;
+  const grpc::Status s = assemble(job);
+  expect_bad(s, "metric.m[12]", "vertex 4");
+}
+
+TEST(Upload, NonFiniteTensor) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.metric[3 * 6 + 2] = std::numeric_limits<double>::infinity();
+  expect_bad(assemble(job), "metric.m[20]", "vertex 6");
+}
+
+TEST(Upload, TensorCountMismatch) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.metric.resize(job.metric.size() - 3);
+  expect_bad(assemble(job), "metric", "received 8 tensors for 9 vertices");
+}
+
+TEST(Upload, TensorsWithAnalyticMetric) {
+  client::Job job = testing::square_job();
+  job.metric = {1, 0, 1, 1, 0, 1, 1, 0, 1, 1, 0, 1};
+  expect_bad(assemble(job), "metric", "not per_vertex");
+}
+
+TEST(Upload, PerVertexMetricNeedsTriangles) {
+  client::Job job = testing::square_job();
+  job.header.mutable_metric()->mutable_per_vertex();
+  job.metric = {1, 0, 1, 1, 0, 1, 1, 0, 1, 1, 0, 1};
+  expect_bad(assemble(job), "header.num_triangles", "per-vertex metric");
+}
+
+TEST(Upload, NoMetricSource) {
+  client::Job job = testing::square_job();
+  job.header.clear_metric();
+  expect_bad(assemble(job), "header.metric", "no metric source");
+}
+
+TEST(Upload, EmptyAnalyticName) {
+  expect_bad(assemble(testing::square_job("")), "header.metric.analytic.name");
+}
+
+TEST(Upload, FromFieldUnknownField) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.metric.clear();
+  job.header.mutable_metric()->mutable_from_field()->set_field("u");
+  expect_bad(assemble(job), "header.metric.from_field.field", "'u' is not one of");
+}
+
+TEST(Upload, FieldChunkOfUndeclaredField) {
+  client::Job job = testing::square_job();
+  auto msgs = messages_of(job);
+  v1::AdaptRequest f;
+  f.mutable_field()->set_name("w");
+  f.mutable_field()->add_values(1.0);
+  msgs.push_back(f);
+  expect_bad(assemble(msgs), "field.name", "'w'");
+}
+
+TEST(Upload, NonFiniteFieldValue) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.fields.push_back({"u", std::vector<double>(9, 1.0)});
+  job.fields[0].values[5] = std::nan("");
+  expect_bad(assemble(job), "fields['u'].values[5]", "not finite");
+}
+
+TEST(Upload, TransferOfUnknownField) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.header.add_transfer_fields("p");
+  expect_bad(assemble(job), "header.transfer_fields[0]", "'p'");
+}
+
+TEST(Upload, TransferNeedsTriangles) {
+  client::Job job = testing::square_job();
+  job.fields.push_back({"u", {1, 2, 3, 4}});
+  job.header.add_transfer_fields("u");
+  expect_bad(assemble(job), "header.transfer_fields", "triangles");
+}
+
+TEST(Upload, DuplicateFieldNames) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.fields.push_back({"u", std::vector<double>(9, 1.0)});
+  job.fields.push_back({"u", std::vector<double>(9, 1.0)});
+  expect_bad(assemble(job), "header.field_names[1]", "duplicate");
+}
+
+TEST(Upload, BadOptions) {
+  client::Job job = testing::square_job();
+  job.header.mutable_options()->set_gradation(0.5);
+  expect_bad(assemble(job), "header.options.gradation");
+  job = testing::square_job();
+  job.header.mutable_options()->set_hmin(0.2);
+  job.header.mutable_options()->set_hmax(0.1);
+  expect_bad(assemble(job), "header.options.hmin", "hmin 0.2 > hmax 0.1");
+  job = testing::square_job();
+  job.header.mutable_options()->set_placement(static_cast<v1::Placement>(7));
+  expect_bad(assemble(job), "header.options.placement");
+  job = testing::square_job();
+  job.header.mutable_options()->set_corner_angle_deg(200);
+  expect_bad(assemble(job), "header.options.corner_angle_deg");
+  job = testing::square_job();
+  job.header.set_request_id("has space");
+  expect_bad(assemble(job), "header.request_id");
+}
+
+TEST(Upload, TooManyVerticesIsResourceExhausted) {
+  Limits limits;
+  limits.max_vertices = 3;
+  const grpc::Status s = assemble(testing::square_job(), limits);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(s.error_message(), HasSubstr("header.num_vertices: 4 vertices"));
+  const client::Error e = client::Error::from_status(s);
+  ASSERT_EQ(e.quota_violations.size(), 1u);
+  EXPECT_EQ(e.quota_violations[0].field, "max_vertices");
+}
+
+TEST(Upload, AnnouncedSizeOverByteLimit) {
+  Limits limits;
+  limits.max_request_bytes = 10'000;
+  client::Job job = testing::grid_job(40, 0.1);  // 1681 vertices: ~27 kB of coordinates alone
+  const grpc::Status s = assemble(job, limits);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(client::Error::from_status(s).quota_violations.at(0).field, "max_request_bytes");
+}
+
+TEST(Upload, ReceivedBytesOverLimit) {
+  Limits limits;
+  limits.max_request_bytes = 4'000;
+  auto msgs = messages_of(testing::square_job());
+  // An honest header, then a flood of oversized field chunks of a declared field.
+  msgs[0].mutable_header()->add_field_names("u");
+  v1::AdaptRequest junk;
+  junk.mutable_field()->set_name("u");
+  for (int i = 0; i < 1000; ++i) junk.mutable_field()->add_values(1.0);
+  msgs.insert(msgs.begin() + 1, junk);
+  const grpc::Status s = assemble(msgs, limits);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_THAT(s.error_message(), HasSubstr("exceeds the server limit"));
+}
+
+TEST(Upload, OutputChunkClamped) {
+  client::Job job = testing::square_job();
+  job.header.set_output_chunk_bytes(10);
+  Upload up;
+  ASSERT_TRUE(assemble(messages_of(job), {}, &up).ok());
+  EXPECT_EQ(up.output_chunk_bytes, Limits{}.min_output_chunk_bytes);
+  job.header.set_output_chunk_bytes(100u << 20);
+  ASSERT_TRUE(assemble(messages_of(job), {}, &up).ok());
+  EXPECT_EQ(up.output_chunk_bytes, Limits{}.max_output_chunk_bytes);
+}
+
+}  // namespace
+}  // namespace amesh::server
