@@ -20,7 +20,8 @@
 // ../shared/eval/eps_calibrated.json (kDiagEps, kChiEps below).
 //
 // Evaluation is closed form (no atan2 / trigonometry for the eigen-decomposition, no allocation)
-// and thread-safe; the LocateHint is ignored.
+// and thread-safe; the LocateHint is ignored. Any finite point is valid (the formulas extend
+// outside the unit square); a non-finite point gives a non-finite tensor.
 //
 //   AMESH_ASSIGN_OR_RETURN(auto field, make_analytic_field("chi", {{"scale", 4.0}}));
 //   Metric2 m = field->at({0.3, 0.6});

@@ -93,7 +93,7 @@ Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
   const Index nt = mesh_.num_triangles();
   Index start = hint.triangle;
   if (start < 0 || start >= nt) start = kNone;
-  const Location loc = locate(mesh_, p, start);
+  const Location loc = locator_.locate(mesh_, p, start);
   Index t = loc.triangle;
   std::array<double, 3> w = loc.bary;
   if (t < 0 || t >= nt) {

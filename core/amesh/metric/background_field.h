@@ -4,10 +4,11 @@
 // log-Euclidean way of the paper's eq. 5: M(p) = exp(sum_i b_i(p) ln M_i) with b the barycentric
 // coordinates of p in the triangle that contains it. ln M is stored per vertex (logs()).
 //
-// Point location walks from hint.triangle (amesh::locate) and leaves the hint at the triangle
-// used, so consecutive nearby queries cost a few steps. A point outside the mesh gets the metric
-// of the nearest point of the mesh boundary. Queries allocate nothing and are safe from several
-// threads at once, each with its own LocateHint.
+// Point location walks from hint.triangle (amesh::Locator: the walk of amesh::locate() with a
+// grid fallback, so points outside or behind a concave boundary cost O(1), not a scan) and leaves
+// the hint at the triangle used, so consecutive nearby queries cost a few steps. A point outside
+// the mesh gets the metric of the nearest point of the mesh boundary. Queries allocate nothing and
+// are safe from several threads at once, each with its own LocateHint.
 //
 //   AMESH_ASSIGN_OR_RETURN(auto bg, BackgroundField::create(std::move(mesh), std::move(metrics)));
 //   LocateHint hint;
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "amesh/common/status.h"
+#include "amesh/mesh/locator.h"
 #include "amesh/mesh/mesh.h"
 #include "amesh/metric/metric2.h"
 #include "amesh/metric/metric_field.h"
@@ -47,9 +49,13 @@ class BackgroundField final : public MetricField {
 
  private:
   BackgroundField(Mesh mesh, std::vector<Metric2> metrics, std::vector<Sym2> logs)
-      : mesh_(std::move(mesh)), metrics_(std::move(metrics)), logs_(std::move(logs)) {}
+      : mesh_(std::move(mesh)),
+        locator_(Locator::build(mesh_)),
+        metrics_(std::move(metrics)),
+        logs_(std::move(logs)) {}
 
   Mesh mesh_;
+  Locator locator_;  // built from mesh_ (declared after it)
   std::vector<Metric2> metrics_;
   std::vector<Sym2> logs_;
 };
