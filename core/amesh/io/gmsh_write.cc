@@ -95,8 +95,10 @@ Status write_gmsh(const Mesh& mesh, const std::vector<Field>& fields, const std:
   // A surface to hold the non-corner nodes even without any cell.
   const bool extra_surface = surfaces.empty() && host_nodes > 0;
   std::map<std::int32_t, int> curve_tag, surface_tag;
-  for (auto& [ref, e] : curves) curve_tag[ref] = static_cast<int>(curve_tag.size()) + 1;
-  for (auto& [ref, e] : surfaces) surface_tag[ref] = static_cast<int>(surface_tag.size()) + 1;
+  int next_tag = 0;
+  for (auto& [ref, e] : curves) curve_tag[ref] = ++next_tag;
+  next_tag = 0;
+  for (auto& [ref, e] : surfaces) surface_tag[ref] = ++next_tag;
 
   OutFile out;
   AMESH_RETURN_IF_ERROR(out.open(path));

@@ -3,9 +3,34 @@
 // The public io entry points: format by extension, then the codec of that format.
 #include "amesh/io/io.h"
 
+#include <new>
+#include <stdexcept>
+
 #include "amesh/io/io_internal.h"
 
 namespace amesh::io {
+namespace {
+
+// The codecs check every count against the file size before allocating; this catches what is
+// left (a valid but larger-than-memory file) so that nothing throws out of the API.
+template <typename F>
+auto guarded(const std::string& path, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::bad_alloc&) {
+    return resource_exhausted("out of memory while handling '" + path + "'");
+  } catch (const std::length_error&) {
+    return resource_exhausted("out of memory while handling '" + path + "'");
+  }
+}
+
+Expected<MeshWithFields> read_mesh_with_fields_impl(const std::string& path);
+Status write_mesh_impl(const Mesh& mesh, const std::string& path,
+                       const std::vector<Field>& vertex_fields, const WriteOptions& options);
+Expected<Solution> read_sol_impl(const std::string& path, Index expected_vertices);
+Status write_sol_impl(const Solution& sol, const std::string& path, const WriteOptions& options);
+
+}  // namespace
 
 int num_components(FieldType type) {
   switch (type) {
@@ -40,6 +65,34 @@ Expected<Format> format_from_path(const std::string& path) {
 }
 
 Expected<MeshWithFields> read_mesh_with_fields(const std::string& path) {
+  return guarded(path, [&] { return read_mesh_with_fields_impl(path); });
+}
+
+Expected<Mesh> read_mesh(const std::string& path) {
+  AMESH_ASSIGN_OR_RETURN(MeshWithFields m, read_mesh_with_fields(path));
+  return std::move(m.mesh);
+}
+
+Status write_mesh(const Mesh& mesh, const std::string& path,
+                  const std::vector<Field>& vertex_fields, const WriteOptions& options) {
+  return guarded(path, [&] { return write_mesh_impl(mesh, path, vertex_fields, options); });
+}
+
+Expected<Solution> read_sol(const std::string& path, Index expected_vertices) {
+  return guarded(path, [&] { return read_sol_impl(path, expected_vertices); });
+}
+
+Status write_sol(const Solution& sol, const std::string& path) {
+  return write_sol(sol, path, WriteOptions{});
+}
+
+Status write_sol(const Solution& sol, const std::string& path, const WriteOptions& options) {
+  return guarded(path, [&] { return write_sol_impl(sol, path, options); });
+}
+
+namespace {
+
+Expected<MeshWithFields> read_mesh_with_fields_impl(const std::string& path) {
   AMESH_ASSIGN_OR_RETURN(Format format, format_from_path(path));
   switch (format) {
     case Format::kVtu:
@@ -65,13 +118,8 @@ Expected<MeshWithFields> read_mesh_with_fields(const std::string& path) {
   }
 }
 
-Expected<Mesh> read_mesh(const std::string& path) {
-  AMESH_ASSIGN_OR_RETURN(MeshWithFields m, read_mesh_with_fields(path));
-  return std::move(m.mesh);
-}
-
-Status write_mesh(const Mesh& mesh, const std::string& path,
-                  const std::vector<Field>& vertex_fields, const WriteOptions& options) {
+Status write_mesh_impl(const Mesh& mesh, const std::string& path,
+                       const std::vector<Field>& vertex_fields, const WriteOptions& options) {
   AMESH_ASSIGN_OR_RETURN(Format format, format_from_path(path));
   if (!options.cell_fields.empty() && format != Format::kVtu) {
     return invalid_argument("'" + path + "': cell fields are written to .vtu files only");
@@ -92,7 +140,7 @@ Status write_mesh(const Mesh& mesh, const std::string& path,
   return internal_error("unhandled format");
 }
 
-Expected<Solution> read_sol(const std::string& path, Index expected_vertices) {
+Expected<Solution> read_sol_impl(const std::string& path, Index expected_vertices) {
   AMESH_ASSIGN_OR_RETURN(Format format, format_from_path(path));
   Solution sol;
   if (format == Format::kSol || format == Format::kSolBinary) {
@@ -103,7 +151,7 @@ Expected<Solution> read_sol(const std::string& path, Index expected_vertices) {
       AMESH_ASSIGN_OR_RETURN(sol, detail::read_sol_binary(bytes, path));
     }
   } else if (format == Format::kGmsh) {
-    AMESH_ASSIGN_OR_RETURN(MeshWithFields m, read_mesh_with_fields(path));
+    AMESH_ASSIGN_OR_RETURN(MeshWithFields m, read_mesh_with_fields_impl(path));
     sol.num_vertices = m.mesh.num_vertices();
     sol.fields = std::move(m.fields);
   } else {
@@ -117,11 +165,7 @@ Expected<Solution> read_sol(const std::string& path, Index expected_vertices) {
   return sol;
 }
 
-Status write_sol(const Solution& sol, const std::string& path) {
-  return write_sol(sol, path, WriteOptions{});
-}
-
-Status write_sol(const Solution& sol, const std::string& path, const WriteOptions& options) {
+Status write_sol_impl(const Solution& sol, const std::string& path, const WriteOptions& options) {
   AMESH_ASSIGN_OR_RETURN(Format format, format_from_path(path));
   if (format == Format::kSol) return detail::write_sol_ascii(sol, path);
   if (format == Format::kSolBinary) {
@@ -131,4 +175,5 @@ Status write_sol(const Solution& sol, const std::string& path, const WriteOption
                           "(fields of a .msh/.vtu go through write_mesh)");
 }
 
+}  // namespace
 }  // namespace amesh::io

@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <system_error>
 
 #include "amesh/io/io_internal.h"
 
@@ -20,14 +22,19 @@ Expected<std::string> read_file(const std::string& path) {
     if (err == ENOENT || err == ENOTDIR) return not_found("cannot open '" + path + "': " + why);
     return io_error("cannot open '" + path + "': " + why);
   }
-  std::string data;
-  char chunk[1 << 16];
-  // Size hint, when the file is seekable.
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    if (size > 0) data.reserve(static_cast<std::size_t>(size));
-    std::fseek(f, 0, SEEK_SET);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    std::fclose(f);
+    return io_error("cannot read '" + path + "': it is a directory");
   }
+  std::string data;
+  // Regular files are read straight into the buffer; pipes and devices by chunks.
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > 0 && size < (std::uintmax_t{1} << 40)) {
+    data.resize(static_cast<std::size_t>(size));
+    data.resize(std::fread(data.data(), 1, data.size(), f));
+  }
+  char chunk[1 << 16];
   for (;;) {
     const std::size_t n = std::fread(chunk, 1, sizeof chunk, f);
     data.append(chunk, n);

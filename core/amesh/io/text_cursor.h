@@ -48,9 +48,8 @@ class TextCursor {
 
   // The next whitespace-delimited token (empty at the end).
   std::string_view token() {
-    if (!skip_blank()) {
+    if (!skip_blank()) {  // at the end, errors name the line of the last token
       tok_ = {};
-      tok_line_ = line_;
       return tok_;
     }
     tok_line_ = line_;
@@ -118,7 +117,6 @@ class TextCursor {
   Result read_number(T& v) {
     if (!skip_blank()) {
       tok_ = {};
-      tok_line_ = line_;
       return kEnd;
     }
     tok_line_ = line_;
