@@ -1,0 +1,118 @@
+#include "amesh/generate/adapt.h"
+
+#include <chrono>
+
+#include "amesh/generate/advance.h"
+#include "amesh/generate/boundary.h"
+#include "amesh/generate/context.h"
+#include "amesh/generate/initial.h"
+#include "amesh/generate/quads.h"
+#include "amesh/generate/reconnect.h"
+#include "amesh/generate/smooth.h"
+
+namespace amesh {
+namespace {
+
+class StageClock {
+ public:
+  explicit StageClock(std::vector<StageTiming>& out) : out_(out) {}
+  void lap(const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    out_.push_back({stage, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  std::vector<StageTiming>& out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+Mesh to_mesh(const gen::Tri& tri) {
+  Mesh m;
+  m.xy = tri.xy;
+  m.tri.reserve(tri.v.size());
+  for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+    if (!tri.alive[t]) continue;
+    m.tri.push_back(tri.v[t]);
+    for (int j = 0; j < 3; ++j) {
+      if (tri.constrained(t, j) && tri.nbr[t][j] == kNone) {
+        m.edge.push_back({tri.v[t][gen::next3(j)], tri.v[t][gen::prev3(j)]});
+        m.edge_ref.push_back(tri.ref[t][j]);
+      }
+    }
+  }
+  for (Index i = 0; i < tri.num_vertices(); ++i) {
+    if (tri.vflag[i] & gen::kVCorner) m.corners.push_back(i);
+  }
+  return m;
+}
+
+Status validate_options(const AdaptOptions& o) {
+  if (!(o.gradation == 0.0 || o.gradation > 1.0) || !std::isfinite(o.gradation)) {
+    return invalid_argument("gradation must be 0 (off) or a ratio > 1, got " +
+                            std::to_string(o.gradation));
+  }
+  if (!(o.hmin >= 0) || !(o.hmax >= 0) || (o.hmax > 0 && o.hmin > o.hmax)) {
+    return invalid_argument("hmin/hmax must be >= 0 with hmin <= hmax");
+  }
+  if (o.max_vertices < 3) return invalid_argument("max_vertices must be at least 3");
+  if (!(o.corner_angle_deg >= 0 && o.corner_angle_deg <= 180)) {
+    return invalid_argument("corner_angle_deg must be within [0, 180]");
+  }
+  return {};
+}
+
+}  // namespace
+
+Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options,
+                            const ProgressFn& progress, const CancelFn& cancel) {
+  if (!input.metric) return invalid_argument("no metric field given");
+  AMESH_RETURN_IF_ERROR(validate_options(options));
+  AMESH_RETURN_IF_ERROR(input.domain.validate());
+  AdaptResult result;
+  StageClock clock(result.timings);
+  gen::Context ctx(*input.metric, options, progress, cancel);
+
+  ctx.progress("boundary", 0.0, 0);
+  AMESH_ASSIGN_OR_RETURN(gen::BoundaryPoints bp, gen::discretize_boundary(input.domain, ctx));
+  clock.lap("boundary");
+  ctx.progress("triangulate", 0.0, static_cast<std::int64_t>(bp.xy.size()));
+  AMESH_ASSIGN_OR_RETURN(gen::Tri tri, gen::initial_triangulation(bp, ctx));
+  clock.lap("triangulate");
+
+  gen::AdvanceStats stats;
+  AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats));
+  clock.lap("insert");
+  AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats));
+  stats.flips += gen::reconnect_all(tri, 8);
+  clock.lap("fill");
+  if (options.smoothing) {
+    ctx.progress("smooth", 0.0, tri.num_vertices());
+    AMESH_RETURN_IF_ERROR(gen::smooth(tri, ctx));
+    gen::reconnect_all(tri, 8);
+    clock.lap("smooth");
+  }
+  if (ctx.cancelled(1)) return cancelled("cancelled");
+  result.mesh = to_mesh(tri);
+  if (options.quad_dominant) {
+    ctx.progress("quads", 0.0, tri.num_vertices());
+    gen::merge_quads(tri, result.mesh);
+    clock.lap("quads");
+  }
+  if (options.compute_report) {
+    ctx.progress("report", 0.0, result.mesh.num_vertices());
+    result.report = compute_quality(result.mesh, *input.metric);
+    clock.lap("report");
+  }
+  result.counters = {{"generations", static_cast<double>(stats.generations)},
+                     {"proposed", static_cast<double>(stats.proposed)},
+                     {"inserted", static_cast<double>(stats.inserted)},
+                     {"rejected_close", static_cast<double>(stats.rejected_close)},
+                     {"rejected_outside", static_cast<double>(stats.rejected_outside)},
+                     {"fill_inserted", static_cast<double>(stats.fill_inserted)},
+                     {"flips", static_cast<double>(stats.flips)}};
+  result.report.timings = result.timings;
+  return result;
+}
+
+}  // namespace amesh

@@ -22,6 +22,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "amesh/common/status.h"
@@ -69,6 +70,9 @@ struct AdaptResult {
   QualityReport report;
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;  // where the metric could not be met
+  // What the generator did: generations, proposed, inserted, rejected_close, rejected_outside,
+  // fill_inserted, flips.
+  std::vector<std::pair<std::string, double>> counters;
 };
 
 Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options = {},

@@ -1,0 +1,399 @@
+#include "amesh/generate/advance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "amesh/generate/reconnect.h"
+#include "amesh/geometry/predicates.h"
+
+namespace amesh::gen {
+namespace {
+
+constexpr double kFrontMin = 0.4;  // an active edge has metric length in [kFrontMin, kFrontMax]
+constexpr double kFrontMax = 1.6;
+constexpr double kLarge = 1.55;       // a triangle with an edge longer than this is still too large
+constexpr double kTooClose = 0.7071;  // candidates closer than this to a vertex are rejected
+constexpr double kMerge = 0.5;        // candidates from one vertex closer than this are merged
+constexpr double kEdgeClose = 0.45;   // ... and closer than this to a constrained edge rejected
+constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal is kept
+constexpr double kFillSplit = 1.45;   // fill-in splits edges longer than this
+
+std::uint64_t dkey(Index a, Index b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+bool triangle_large(const Tri& tri, Index t) {
+  const auto& v = tri.v[t];
+  for (int j = 0; j < 3; ++j) {
+    if (vertex_edge_length(tri, v[next3(j)], v[prev3(j)]) > kLarge) return true;
+  }
+  return false;
+}
+
+Vec2 choose_direction(const Metric2& m, Vec2 n, bool aligned) {
+  if (!aligned) return n;
+  const SymEigen e = m.eigen();
+  if (e.lambda2 > 0 && e.lambda1 < kIsoRatio * kIsoRatio * e.lambda2) return n;
+  const Vec2 cand[4] = {e.v1, -e.v1, e.v2, -e.v2};
+  Vec2 best = n;
+  double best_cos = -2;
+  for (const Vec2& d : cand) {
+    const double c = m.cos_angle(d, n);
+    if (c > best_cos) {
+      best_cos = c;
+      best = d;
+    }
+  }
+  return best;
+}
+
+// Metric length along s + t d, t in [0, tmax], and the t where it reaches `target`.
+double step_for_length(Context& ctx, Vec2 s, Vec2 d, double tmax, double target, LocateHint& hint,
+                       bool* shortened) {
+  constexpr int kSub = 8;  // 8 sub-intervals x 2-point Gauss = 16 samples
+  constexpr double g0 = 0.5 - 0.28867513459481287, g1 = 0.5 + 0.28867513459481287;
+  const double h = tmax / kSub;
+  double acc = 0;
+  for (int i = 0; i < kSub; ++i) {
+    const double t0 = i * h;
+    const Vec2 e = d * h;
+    const double l = 0.5 * (ctx.metric(s + d * (t0 + g0 * h), hint).length(e) +
+                            ctx.metric(s + d * (t0 + g1 * h), hint).length(e));
+    if (acc + l >= target) {
+      *shortened = true;
+      return t0 + h * std::clamp((target - acc) / l, 0.0, 1.0);
+    }
+    acc += l;
+  }
+  *shortened = false;
+  return tmax;
+}
+
+struct Candidate {
+  Vec2 p;
+  Index source;  // vertex it was placed from (kNone: edge midpoint)
+  Index near_tri;
+  int count = 1;
+};
+
+}  // namespace
+
+Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
+                       double target, bool aligned) {
+  Metric2 m = ms;
+  Vec2 d = choose_direction(m, n, aligned);
+  double t = target / std::max(1e-300, m.length(d));
+  Vec2 p = s + d * t;
+  const Sym2 ls = ms.log();
+  for (int it = 0; it < 5; ++it) {
+    const Metric2 mp = ctx.metric(p, hint);
+    m = Metric2::exp((ls + mp.log()) * 0.5);
+    const Vec2 d2 = choose_direction(m, n, aligned);
+    const double t2 = target / std::max(1e-300, m.length(d2));
+    const Vec2 p2 = s + d2 * t2;
+    const double moved = m.length(p2 - p);
+    d = d2;
+    t = t2;
+    p = p2;
+    if (moved < 0.05) break;
+  }
+  Placement1 r;
+  bool shortened = false;
+  const double ts = step_for_length(ctx, s, d, t, target, hint, &shortened);
+  r.p = s + d * ts;
+  r.dir = d;
+  r.shortened = shortened;
+  return r;
+}
+
+namespace {
+
+class Inserter {
+ public:
+  Inserter(Tri& tri, Context& ctx, AdvanceStats& stats) : tri_(tri), ctx_(ctx), stats_(stats) {}
+
+  // Tries to insert p (walk from start triangle). Returns the new vertex or kNone.
+  Index try_insert(Vec2 p, Index start, LocateHint hint_seed, double too_close) {
+    if (!is_finite(p)) return kNone;
+    WalkResult w = tri_.walk(start, p, 1 << 16);
+    if (w.kind == WalkResult::kBlocked || w.kind == WalkResult::kFailed ||
+        w.kind == WalkResult::kOnVertex) {
+      ++stats_.rejected_outside;
+      return kNone;
+    }
+    if (w.kind == WalkResult::kOnEdge && tri_.constrained(w.tri, w.local)) {
+      ++stats_.rejected_outside;
+      return kNone;
+    }
+    LocateHint h = hint_seed;
+    const Metric2 mp = ctx_.metric(p, h);
+    if (too_near(p, mp, w.tri, too_close)) {
+      ++stats_.rejected_close;
+      return kNone;
+    }
+    const Index x = tri_.add_vertex(p, mp, h, 0);
+    stack_.clear();
+    if (w.kind == WalkResult::kInside) {
+      std::array<Index, 3> out;
+      tri_.split_triangle(w.tri, x, out);
+      for (Index t : out) stack_.push_back({t, 2});
+    } else {
+      std::array<Index, 4> out;
+      int n = 0;
+      tri_.split_edge(w.tri, w.local, x, out, &n);
+      for (int k = 0; k < n; ++k) stack_.push_back({out[k], tri_.vertex_index(out[k], x)});
+    }
+    stats_.flips += reconnect_from(tri_, stack_, 256);
+    return x;
+  }
+
+ private:
+  // Any vertex of the triangles within two steps of t closer than `limit` in the metric, or a
+  // constrained edge closer than kEdgeClose.
+  bool too_near(Vec2 p, const Metric2& mp, Index t0, double limit) {
+    visited_.clear();
+    visited_.push_back(t0);
+    std::size_t begin = 0;
+    for (int depth = 0; depth < 2; ++depth) {
+      const std::size_t end = visited_.size();
+      for (std::size_t i = begin; i < end; ++i) {
+        for (Index u : tri_.nbr[visited_[i]]) {
+          if (u != kNone && std::find(visited_.begin(), visited_.end(), u) == visited_.end())
+            visited_.push_back(u);
+        }
+      }
+      begin = end;
+    }
+    for (Index t : visited_) {
+      const auto& v = tri_.v[t];
+      for (int j = 0; j < 3; ++j) {
+        const Index x = v[j];
+        const Vec2 e = tri_.xy[x] - p;
+        const double l = 0.5 * (mp.length(e) + tri_.met[x].length(e));
+        if (l < limit) return true;
+        if (tri_.constrained(t, j)) {
+          // Distance from p to the segment, in the metric at p.
+          const Vec2 a = tri_.xy[v[next3(j)]], b = tri_.xy[v[prev3(j)]];
+          const Vec2 ab = b - a;
+          const double len2 = mp.length2(ab);
+          const double s = len2 > 0 ? std::clamp(mp.dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+          if (mp.length(p - (a + ab * s)) < kEdgeClose) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  Tri& tri_;
+  Context& ctx_;
+  AdvanceStats& stats_;
+  std::vector<std::pair<Index, int>> stack_;
+  std::vector<Index> visited_;
+};
+
+struct FrontEdge {
+  Index a, b;  // the triangle to advance into is on the left of a -> b
+  Index t;
+};
+
+// Adds to `front` the active edges of the triangles around the vertices in `fresh`.
+void collect_front(const Tri& tri, const std::vector<Index>& fresh,
+                   std::unordered_set<std::uint64_t>& used, std::vector<FrontEdge>& front,
+                   std::vector<Index>& ring) {
+  for (Index x : fresh) {
+    ring.clear();
+    tri.ring(x, ring);
+    for (Index t : ring) {
+      for (int j = 0; j < 3; ++j) {
+        const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+        if (used.count(dkey(a, b))) continue;
+        const double l = vertex_edge_length(tri, a, b);
+        if (l < kFrontMin || l > kFrontMax) continue;
+        if (!triangle_large(tri, t)) continue;
+        used.insert(dkey(a, b));
+        front.push_back({a, b, t});
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats) {
+  const AdaptOptions& opt = ctx.options();
+  const bool ap = opt.placement == Placement::kAdvancingPoint;
+  std::unordered_set<std::uint64_t> used;
+  std::vector<FrontEdge> front, next_front;
+  // Initial front: the boundary edges, advancing into the domain.
+  for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+    if (!tri.alive[t]) continue;
+    for (int j = 0; j < 3; ++j) {
+      if (!tri.constrained(t, j)) continue;
+      const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+      used.insert(dkey(a, b));
+      if (triangle_large(tri, t)) front.push_back({a, b, t});
+    }
+  }
+  Inserter ins(tri, ctx, stats);
+  std::vector<Candidate> cands;
+  std::vector<Index> fresh, ring;
+  while (!front.empty()) {
+    ++stats.generations;
+    if (ctx.cancelled(1)) return cancelled("cancelled while advancing the front");
+    cands.clear();
+    for (const FrontEdge& f : front) {
+      // The front triangle may have changed: find a live triangle left of a -> b.
+      Index t = f.t;
+      if (!tri.alive[t] || tri.edge_index(t, f.a, f.b) < 0) {
+        ring.clear();
+        tri.ring(f.a, ring);
+        t = kNone;
+        for (Index r : ring) {
+          const int i = tri.vertex_index(r, f.a);
+          if (tri.v[r][next3(i)] == f.b) {
+            t = r;
+            break;
+          }
+        }
+        if (t == kNone) continue;
+      }
+      if (!triangle_large(tri, t)) continue;
+      const Vec2 pa = tri.xy[f.a], pb = tri.xy[f.b];
+      const Vec2 n = normalized(perp(pb - pa));
+      if (ap) {
+        for (Index s : {f.a, f.b}) {
+          LocateHint h = tri.hint[s];
+          Placement1 pl = place_point(ctx, tri.xy[s], tri.met[s], h, n, 1.0, opt.aligned);
+          cands.push_back({pl.p, s, t});
+        }
+      } else {
+        const Vec2 mid = (pa + pb) * 0.5;
+        const Metric2 mm = Metric2::exp((tri.lm[f.a] + tri.lm[f.b]) * 0.5);
+        LocateHint h = tri.hint[f.a];
+        Placement1 pl = place_point(ctx, mid, mm, h, n, std::sqrt(3.0) / 2.0, opt.aligned);
+        cands.push_back({pl.p, kNone, t});
+      }
+    }
+    stats.proposed += static_cast<std::int64_t>(cands.size());
+    // Merge near-duplicates proposed from the same vertex by neighbouring edges.
+    if (ap) {
+      std::stable_sort(cands.begin(), cands.end(),
+                       [](const Candidate& x, const Candidate& y) { return x.source < y.source; });
+      std::vector<Candidate> merged;
+      merged.reserve(cands.size());
+      for (std::size_t i = 0; i < cands.size();) {
+        std::size_t j = i;
+        while (j < cands.size() && cands[j].source == cands[i].source) ++j;
+        const std::size_t first_out = merged.size();
+        for (std::size_t k = i; k < j; ++k) {
+          bool absorbed = false;
+          const Metric2& ms = tri.met[cands[k].source];
+          for (std::size_t m = first_out; m < merged.size(); ++m) {
+            Candidate& c = merged[m];
+            if (ms.length(c.p * (1.0 / c.count) - cands[k].p) < kMerge) {
+              c.p += cands[k].p;
+              ++c.count;
+              absorbed = true;
+              break;
+            }
+          }
+          if (!absorbed) {
+            merged.push_back(cands[k]);
+          }
+        }
+        for (std::size_t m = first_out; m < merged.size(); ++m) {
+          merged[m].p = merged[m].p * (1.0 / merged[m].count);
+          merged[m].count = 1;
+        }
+        i = j;
+      }
+      // Keep the processing order along the front (by proposing triangle creation order).
+      cands.swap(merged);
+    }
+    fresh.clear();
+    for (const Candidate& c : cands) {
+      if (tri.num_vertices() >= opt.max_vertices) {
+        return resource_exhausted("mesh reached max_vertices = " +
+                                  std::to_string(opt.max_vertices));
+      }
+      if (ctx.cancelled(256)) return cancelled("cancelled while inserting points");
+      Index start = c.near_tri;
+      if (!tri.alive[start]) start = c.source != kNone ? tri.vt[c.source] : 0;
+      if (c.source != kNone) start = tri.vt[c.source];
+      const LocateHint hs = c.source != kNone ? tri.hint[c.source] : LocateHint{};
+      const Index x = ins.try_insert(c.p, start, hs, kTooClose);
+      if (x != kNone) {
+        fresh.push_back(x);
+        ++stats.inserted;
+      }
+    }
+    next_front.clear();
+    collect_front(tri, fresh, used, next_front, ring);
+    front.swap(next_front);
+    ctx.progress("insert", 0.0, tri.num_vertices());
+  }
+  return {};
+}
+
+Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats) {
+  Inserter ins(tri, ctx, stats);
+  struct Long {
+    double len;
+    Index a, b;
+  };
+  std::vector<Long> longs;
+  std::vector<Index> ring;
+  for (int pass = 0; pass < 32; ++pass) {
+    longs.clear();
+    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+      if (!tri.alive[t]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri.nbr[t][j];
+        if (tri.constrained(t, j) || (u != kNone && u < t)) continue;
+        const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+        const double l = vertex_edge_length(tri, a, b);
+        if (l > kFillSplit) longs.push_back({l, a, b});
+      }
+    }
+    if (longs.empty()) break;
+    std::stable_sort(longs.begin(), longs.end(),
+                     [](const Long& x, const Long& y) { return x.len > y.len; });
+    std::int64_t added = 0;
+    for (const Long& e : longs) {
+      if (tri.num_vertices() >= ctx.options().max_vertices) {
+        return resource_exhausted("mesh reached max_vertices = " +
+                                  std::to_string(ctx.options().max_vertices));
+      }
+      if (ctx.cancelled(256)) return cancelled("cancelled while filling");
+      // The edge may be gone after earlier splits and flips.
+      ring.clear();
+      tri.ring(e.a, ring);
+      Index t = kNone;
+      for (Index r : ring) {
+        if (tri.edge_index(r, e.a, e.b) >= 0) {
+          t = r;
+          break;
+        }
+      }
+      if (t == kNone) continue;
+      // Metric midpoint along the edge (equal metric length on both halves).
+      LocateHint h = tri.hint[e.a];
+      const Vec2 pa = tri.xy[e.a], d = tri.xy[e.b] - tri.xy[e.a];
+      const double L = vertex_edge_length(tri, e.a, e.b);
+      bool sh = false;
+      const double s = step_for_length(ctx, pa, d, 1.0, 0.5 * L, h, &sh);
+      const Vec2 p = pa + d * (sh ? s : 0.5);
+      if (ins.try_insert(p, t, tri.hint[e.a], 0.6) != kNone) {
+        ++added;
+        ++stats.fill_inserted;
+      }
+    }
+    ctx.progress("fill", 0.0, tri.num_vertices());
+    if (added == 0) break;
+  }
+  return {};
+}
+
+}  // namespace amesh::gen

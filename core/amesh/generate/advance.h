@@ -1,0 +1,44 @@
+// File: amesh/generate/advance.h  (internal)
+//
+// Steps 3-8 of DESIGN.md §2: the front of active edges, point placement (advancing-point or
+// advancing-front, aligned with the metric eigenvectors or not), filtering, insertion by
+// splitting, local reconnection, repeated until no point is generated; then a fill-in pass that
+// splits the edges still too long (where fronts met) so that no edge is left far above unit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "amesh/generate/context.h"
+#include "amesh/generate/triangulation.h"
+
+namespace amesh::gen {
+
+struct AdvanceStats {
+  std::int64_t generations = 0;
+  std::int64_t proposed = 0, inserted = 0, rejected_close = 0, rejected_outside = 0;
+  std::int64_t fill_inserted = 0;
+  std::int64_t flips = 0;
+};
+
+// Candidate placement from start point s with inward normal n at metric target length.
+// Exposed for tests: returns the candidate, the direction used and whether the step was
+// shortened by the quadrature check.
+struct Placement1 {
+  Vec2 p;
+  Vec2 dir;
+  bool shortened = false;
+};
+Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
+                       double target, bool aligned);
+
+Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats);
+Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats);
+
+// Metric length of the edge (a, b) from the vertex metrics (geometric law, paper eq. 6).
+inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
+  return edge_length_geometric(tri.xy[b] - tri.xy[a], tri.met[a], tri.met[b]);
+}
+
+}  // namespace amesh::gen

@@ -1,0 +1,205 @@
+#include "amesh/generate/boundary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace amesh::gen {
+namespace {
+
+double loop_signed_area(const std::vector<Vec2>& p) {
+  double a = 0;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) a += cross(p[i], p[(i + 1) % n]);
+  return 0.5 * a;
+}
+
+bool point_in_loop(Vec2 q, const std::vector<Vec2>& p) {
+  bool in = false;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    if ((p[i].y > q.y) != (p[j].y > q.y)) {
+      const double x = p[j].x + (q.y - p[j].y) * (p[i].x - p[j].x) / (p[i].y - p[j].y);
+      if (q.x < x) in = !in;
+    }
+  }
+  return in;
+}
+
+// One oriented loop with per-vertex corner flags and per-edge refs.
+struct Loop {
+  std::vector<Vec2> p;
+  std::vector<std::int32_t> ref;  // edge k = p[k] -> p[k+1]
+  std::vector<std::uint8_t> corner;
+};
+
+// Metric length of pieces of a straight segment, refined until each piece is short.
+struct Piece {
+  Vec2 a, b;
+  double len;
+};
+
+void measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piece_len,
+                     std::vector<Piece>& out) {
+  const double L = norm(b - a);
+  const int m = std::max(1, static_cast<int>(std::ceil(L / piece_len)));
+  // 2-point Gauss-Legendre on each piece; split while the piece is longer than 0.25.
+  constexpr double g0 = 0.5 - 0.28867513459481287, g1 = 0.5 + 0.28867513459481287;
+  struct Item {
+    Vec2 a, b;
+    int depth;
+  };
+  std::vector<Item> stack;
+  for (int i = m - 1; i >= 0; --i) {
+    stack.push_back({a + (b - a) * (static_cast<double>(i) / m),
+                     a + (b - a) * (static_cast<double>(i + 1) / m), 0});
+  }
+  while (!stack.empty()) {
+    Item it = stack.back();
+    stack.pop_back();
+    const Vec2 e = it.b - it.a;
+    const double l = 0.5 * (ctx.metric(it.a + e * g0, hint).length(e) +
+                            ctx.metric(it.a + e * g1, hint).length(e));
+    if (l > 0.25 && it.depth < 40) {
+      const Vec2 mid = (it.a + it.b) * 0.5;
+      stack.push_back({mid, it.b, it.depth + 1});
+      stack.push_back({it.a, mid, it.depth + 1});
+      continue;
+    }
+    out.push_back({it.a, it.b, l});
+  }
+}
+
+}  // namespace
+
+Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx) {
+  const double corner_cos = std::cos(ctx.options().corner_angle_deg * std::numbers::pi / 180.0);
+  Vec2 lo, hi;
+  domain.bounds(lo, hi);
+  const double diag = norm(hi - lo);
+  const double piece_len = diag / 512.0;
+
+  // Orient loops by nesting depth: even depth counter-clockwise, odd clockwise.
+  std::vector<Loop> loops;
+  for (std::size_t li = 0; li < domain.loops.size(); ++li) {
+    const BoundaryLoop& bl = domain.loops[li];
+    Loop l;
+    l.p = bl.points;
+    const std::size_t n = l.p.size();
+    l.ref.resize(n);
+    l.corner.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      l.ref[k] = bl.edge_refs.empty() ? 0 : bl.edge_refs[k];
+      l.corner[k] = bl.corner.empty() ? 0 : (bl.corner[k] ? 1 : 0);
+    }
+    int depth = 0;
+    for (std::size_t o = 0; o < domain.loops.size(); ++o) {
+      if (o != li && point_in_loop(l.p[0], domain.loops[o].points)) ++depth;
+    }
+    const bool want_ccw = depth % 2 == 0;
+    if ((loop_signed_area(l.p) > 0) != want_ccw) {
+      // Reverse: vertex k -> n-1-k; edge k (p_k -> p_k+1) becomes edge n-2-k.
+      std::reverse(l.p.begin(), l.p.end());
+      std::reverse(l.corner.begin(), l.corner.end());
+      std::vector<std::int32_t> r(n);
+      for (std::size_t k = 0; k < n; ++k) r[(2 * n - 2 - k) % n] = l.ref[k];
+      l.ref = r;
+    }
+    // Corners by angle and where the edge ref changes.
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 e0 = normalized(l.p[k] - l.p[(k + n - 1) % n]);
+      const Vec2 e1 = normalized(l.p[(k + 1) % n] - l.p[k]);
+      if (bl.corner.empty() && dot(e0, e1) < corner_cos) l.corner[k] = 1;
+    }
+    loops.push_back(std::move(l));
+  }
+
+  BoundaryPoints out;
+  LocateHint hint;
+  std::vector<Piece> pieces;
+  for (const Loop& l : loops) {
+    const std::size_t n = l.p.size();
+    // Break points: corners and ref changes; a loop without any starts at its first vertex.
+    std::vector<std::size_t> breaks;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (l.corner[k] || l.ref[k] != l.ref[(k + n - 1) % n]) breaks.push_back(k);
+    }
+    const bool smooth_loop = breaks.empty();
+    if (smooth_loop) breaks.push_back(0);
+    const Index first = static_cast<Index>(out.xy.size());
+    // Measure each curve, decide counts.
+    struct Curve {
+      std::vector<Piece> pieces;
+      double len = 0;
+      int count = 1;
+      std::int32_t ref = 0;
+      std::size_t start = 0;
+    };
+    std::vector<Curve> curves(breaks.size());
+    for (std::size_t c = 0; c < breaks.size(); ++c) {
+      const std::size_t s = breaks[c];
+      const std::size_t e = (c + 1 < breaks.size()) ? breaks[c + 1] : breaks[0] + n;
+      Curve& cu = curves[c];
+      cu.start = s;
+      cu.ref = l.ref[s];
+      for (std::size_t k = s; k < e; ++k) {
+        pieces.clear();
+        measure_segment(l.p[k % n], l.p[(k + 1) % n], ctx, hint, piece_len, pieces);
+        cu.pieces.insert(cu.pieces.end(), pieces.begin(), pieces.end());
+      }
+      for (const Piece& pc : cu.pieces) cu.len += pc.len;
+      cu.count = std::max(1, static_cast<int>(std::lround(cu.len)));
+      if (ctx.cancelled(1)) return cancelled("cancelled during boundary discretisation");
+    }
+    int total = 0;
+    for (const Curve& cu : curves) total += cu.count;
+    while (total < 3) {  // a loop needs at least a triangle's worth of points
+      auto it = std::max_element(curves.begin(), curves.end(), [](const Curve& a, const Curve& b) {
+        return a.len / a.count < b.len / b.count;
+      });
+      ++it->count;
+      ++total;
+    }
+    if (static_cast<std::int64_t>(out.xy.size()) + total > ctx.options().max_vertices) {
+      return resource_exhausted("boundary alone needs more than max_vertices = " +
+                                std::to_string(ctx.options().max_vertices) + " points");
+    }
+    for (const Curve& cu : curves) {
+      // Start point of the curve.
+      const Vec2 s = l.p[cu.start];
+      out.xy.push_back(s);
+      out.corner.push_back(smooth_loop ? 0 : 1);  // corners and ref changes are kept
+      // Interior points at arc lengths k L / n.
+      const double step = cu.len / cu.count;
+      double acc = 0;
+      std::size_t pi = 0;
+      for (int k = 1; k < cu.count; ++k) {
+        const double target = k * step;
+        while (pi < cu.pieces.size() && acc + cu.pieces[pi].len < target)
+          acc += cu.pieces[pi++].len;
+        if (pi >= cu.pieces.size()) pi = cu.pieces.size() - 1;
+        const Piece& pc = cu.pieces[pi];
+        const double f = pc.len > 0 ? std::clamp((target - acc) / pc.len, 0.0, 1.0) : 0.5;
+        out.xy.push_back(pc.a + (pc.b - pc.a) * f);
+        out.corner.push_back(0);
+      }
+    }
+    const Index last = static_cast<Index>(out.xy.size());
+    // Edges, with the ref of the curve they lie on.
+    Index idx = first;
+    for (const Curve& cu : curves) {
+      for (int k = 0; k < cu.count; ++k) {
+        const Index a = idx, b = (idx + 1 < last) ? idx + 1 : first;
+        out.edges.push_back({a, b});
+        out.edge_ref.push_back(cu.ref);
+        ++idx;
+      }
+    }
+  }
+  out.met.resize(out.xy.size());
+  out.hint.resize(out.xy.size());
+  for (std::size_t i = 0; i < out.xy.size(); ++i) out.met[i] = ctx.metric(out.xy[i], out.hint[i]);
+  return out;
+}
+
+}  // namespace amesh::gen

@@ -1,0 +1,96 @@
+#include "amesh/generate/reconnect.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace amesh::gen {
+namespace {
+
+double cos_angle_at(const Metric2& m, Vec2 p, Vec2 q, Vec2 r) {  // angle at p
+  return m.cos_angle(q - p, r - p);
+}
+
+// In-circle determinant of d w.r.t. CCW (a, b, c), all already mapped to metric space and
+// relative to a; scaled to be dimensionless. > 0: d inside.
+double incircle_rel(Vec2 b, Vec2 c, Vec2 d) {
+  const double bb = norm2(b), cc = norm2(c), dd = norm2(d);
+  const double det =
+      b.x * (c.y * dd - cc * d.y) - b.y * (c.x * dd - cc * d.x) + bb * (c.x * d.y - c.y * d.x);
+  const double scale = std::max({bb, cc, dd});
+  return -det / (scale * scale + 1e-300);  // rows (b, c, d) relative to a: inside <=> det < 0
+}
+
+}  // namespace
+
+double max_metric_angle(const Metric2& m, Vec2 a, Vec2 b, Vec2 c) {
+  const double ca = cos_angle_at(m, a, b, c), cb = cos_angle_at(m, b, c, a),
+               cc = cos_angle_at(m, c, a, b);
+  return std::acos(std::clamp(std::min({ca, cb, cc}), -1.0, 1.0));
+}
+
+bool should_flip(const Tri& tri, Index t, int j) {
+  const Index u = tri.nbr[t][j];
+  if (u == kNone || tri.constrained(t, j)) return false;
+  const int k = tri.nbr_index(u, t);
+  const Index a = tri.v[t][j], b = tri.v[t][next3(j)], c = tri.v[t][prev3(j)];
+  const Index d = tri.v[u][k];
+  const Metric2 m = Metric2::exp((tri.lm[a] + tri.lm[b] + tri.lm[c] + tri.lm[d]) * 0.25);
+  const Vec2 pa = tri.xy[a];
+  const Vec2 mb = m.to_metric_space(tri.xy[b] - pa), mc = m.to_metric_space(tri.xy[c] - pa),
+             md = m.to_metric_space(tri.xy[d] - pa);
+  const double ic = incircle_rel(mb, mc, md);
+  constexpr double kTie = 1e-6;
+  if (ic < -kTie) return false;
+  if (!tri.flippable(t, j)) return false;
+  if (ic > kTie) return true;
+  // Nearly co-circular: min-max metric angle decides.
+  const Vec2 xa = tri.xy[a], xb = tri.xy[b], xc = tri.xy[c], xd = tri.xy[d];
+  const double now = std::max(max_metric_angle(m, xa, xb, xc), max_metric_angle(m, xd, xc, xb));
+  const double then = std::max(max_metric_angle(m, xa, xb, xd), max_metric_angle(m, xd, xc, xa));
+  return then < now - 1e-9;
+}
+
+int reconnect_from(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budget) {
+  int flips = 0;
+  while (!stack.empty() && flips < budget) {
+    auto [t, j] = stack.back();
+    stack.pop_back();
+    if (!tri.alive[t] || !should_flip(tri, t, j)) continue;
+    const Index u = tri.nbr[t][j];
+    tri.flip(t, j);
+    ++flips;
+    // t = (a, b, d), u = (d, c, a): the four outer edges of the quad.
+    stack.push_back({t, 0});
+    stack.push_back({t, 2});
+    stack.push_back({u, 0});
+    stack.push_back({u, 2});
+  }
+  stack.clear();
+  return flips;
+}
+
+int reconnect_all(Tri& tri, int max_sweeps) {
+  int total = 0;
+  std::vector<std::pair<Index, int>> stack;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    int flips = 0;
+    const Index nt = tri.num_tri_slots();
+    for (Index t = 0; t < nt; ++t) {
+      if (!tri.alive[t]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri.nbr[t][j];
+        if (u == kNone || u < t) continue;  // each interior edge once
+        if (should_flip(tri, t, j)) {
+          stack.push_back({t, j});
+          flips += reconnect_from(tri, stack, 64);
+          break;  // t changed
+        }
+      }
+    }
+    total += flips;
+    if (flips == 0) break;
+  }
+  return total;
+}
+
+}  // namespace amesh::gen

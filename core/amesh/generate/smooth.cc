@@ -1,0 +1,88 @@
+#include "amesh/generate/smooth.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "amesh/generate/reconnect.h"
+#include "amesh/geometry/predicates.h"
+
+namespace amesh::gen {
+namespace {
+
+// Metric quality of (a, b, c) with the log-mean metric of its vertices (1 = equilateral).
+double quality(const Tri& tri, Index a, Index b, Index c, Vec2 pa, const Metric2& ma) {
+  (void)ma;
+  const Vec2 pb = tri.xy[b], pc = tri.xy[c];
+  const Metric2 m = Metric2::exp((tri.lm[a] + tri.lm[b] + tri.lm[c]) * (1.0 / 3.0));
+  const double area = 0.5 * cross(pb - pa, pc - pa) * m.sqrt_det();
+  const double s = m.length2(pb - pa) + m.length2(pc - pb) + m.length2(pa - pc);
+  return s > 0 ? 4.0 * std::sqrt(3.0) * area / s : 0.0;
+}
+
+}  // namespace
+
+Status smooth(Tri& tri, Context& ctx, int passes) {
+  std::vector<Index> ring;
+  const Index nv = tri.num_vertices();
+  for (int pass = 0; pass < passes; ++pass) {
+    for (Index x = 0; x < nv; ++x) {
+      if (tri.vflag[x] & (kVBoundary | kVCorner | kVBox)) continue;
+      if (ctx.cancelled(1024)) return cancelled("cancelled while smoothing");
+      ring.clear();
+      tri.ring(x, ring);
+      if (ring.size() < 3) continue;
+      // Ideal position seen from each neighbour: at unit metric length along the current edge.
+      Vec2 target{0, 0};
+      double wsum = 0;
+      double qmin_old = 1e300;
+      for (Index t : ring) {
+        const int i = tri.vertex_index(t, x);
+        const Index y = tri.v[t][next3(i)], z = tri.v[t][prev3(i)];
+        const Vec2 e = tri.xy[x] - tri.xy[y];
+        const double l = edge_length_geometric(e, tri.met[x], tri.met[y]);
+        if (l > 0) {
+          target += tri.xy[y] + e * (1.0 / l);
+          wsum += 1.0;
+        }
+        qmin_old = std::min(qmin_old, quality(tri, x, y, z, tri.xy[x], tri.met[x]));
+      }
+      if (wsum == 0) continue;
+      const Vec2 old = tri.xy[x];
+      const Vec2 p = old + (target * (1.0 / wsum) - old) * 0.5;
+      // Valid and not worse?
+      bool ok = true;
+      for (Index t : ring) {
+        const int i = tri.vertex_index(t, x);
+        const Index y = tri.v[t][next3(i)], z = tri.v[t][prev3(i)];
+        if (geometry::orient2d(p, tri.xy[y], tri.xy[z]) <= 0) {
+          ok = false;
+          break;
+        }
+      }
+      if (!ok) continue;
+      LocateHint h = tri.hint[x];
+      const Metric2 mp = ctx.metric(p, h);
+      const Metric2 mold = tri.met[x];
+      const Sym2 lold = tri.lm[x];
+      tri.xy[x] = p;
+      tri.met[x] = mp;
+      tri.lm[x] = mp.log();
+      double qmin_new = 1e300;
+      for (Index t : ring) {
+        const int i = tri.vertex_index(t, x);
+        const Index y = tri.v[t][next3(i)], z = tri.v[t][prev3(i)];
+        qmin_new = std::min(qmin_new, quality(tri, x, y, z, p, mp));
+      }
+      if (qmin_new < qmin_old) {
+        tri.xy[x] = old;
+        tri.met[x] = mold;
+        tri.lm[x] = lold;
+      } else {
+        tri.hint[x] = h;
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace amesh::gen

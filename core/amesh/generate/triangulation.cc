@@ -1,0 +1,340 @@
+#include "amesh/generate/triangulation.h"
+
+#include <algorithm>
+
+#include "amesh/geometry/predicates.h"
+
+namespace amesh::gen {
+
+Index Tri::add_vertex(Vec2 p, const Metric2& m, LocateHint h, std::uint8_t flags) {
+  xy.push_back(p);
+  met.push_back(m);
+  lm.push_back(m.log());
+  hint.push_back(h);
+  vflag.push_back(flags);
+  vt.push_back(kNone);
+  return static_cast<Index>(xy.size() - 1);
+}
+
+Index Tri::add_triangle(Index a, Index b, Index c) {
+  v.push_back({a, b, c});
+  nbr.push_back({kNone, kNone, kNone});
+  ref.push_back({-1, -1, -1});
+  alive.push_back(1);
+  const Index t = static_cast<Index>(v.size() - 1);
+  vt[a] = vt[b] = vt[c] = t;
+  return t;
+}
+
+void Tri::kill_triangle(Index t) { alive[t] = 0; }
+
+int Tri::vertex_index(Index t, Index x) const {
+  const auto& tv = v[t];
+  return tv[0] == x ? 0 : tv[1] == x ? 1 : tv[2] == x ? 2 : -1;
+}
+
+int Tri::edge_index(Index t, Index x, Index y) const {
+  const auto& tv = v[t];
+  for (int j = 0; j < 3; ++j) {
+    const Index p = tv[next3(j)], q = tv[prev3(j)];
+    if ((p == x && q == y) || (p == y && q == x)) return j;
+  }
+  return -1;
+}
+
+int Tri::nbr_index(Index t, Index other) const {
+  const auto& tn = nbr[t];
+  return tn[0] == other ? 0 : tn[1] == other ? 1 : tn[2] == other ? 2 : -1;
+}
+
+void Tri::relink(Index t, Index x, Index y, Index with) {
+  if (t == kNone) return;
+  const int j = edge_index(t, x, y);
+  if (j >= 0) nbr[t][j] = with;
+}
+
+void Tri::split_triangle(Index t, Index p, std::array<Index, 3>& out) {
+  const Index a = v[t][0], b = v[t][1], c = v[t][2];
+  const Index na = nbr[t][0], nb = nbr[t][1], nc = nbr[t][2];
+  const std::int32_t ra = ref[t][0], rb = ref[t][1], rc = ref[t][2];
+  const Index t0 = t;
+  const Index t1 = add_triangle(b, c, p);
+  const Index t2 = add_triangle(c, a, p);
+  v[t0] = {a, b, p};
+  nbr[t0] = {t1, t2, nc};
+  ref[t0] = {-1, -1, rc};
+  nbr[t1] = {t2, t0, na};
+  ref[t1] = {-1, -1, ra};
+  nbr[t2] = {t0, t1, nb};
+  ref[t2] = {-1, -1, rb};
+  relink(na, b, c, t1);
+  relink(nb, c, a, t2);
+  vt[a] = t0;
+  vt[b] = t0;
+  vt[p] = t0;
+  vt[c] = t1;
+  out = {t0, t1, t2};
+}
+
+void Tri::split_edge(Index t, int j, Index p, std::array<Index, 4>& out, int* n) {
+  const Index a = v[t][j], b = v[t][next3(j)], c = v[t][prev3(j)];
+  const Index n_ca = nbr[t][next3(j)], n_ab = nbr[t][prev3(j)];
+  const std::int32_t r_ca = ref[t][next3(j)], r_ab = ref[t][prev3(j)], r_bc = ref[t][j];
+  const Index u = nbr[t][j];
+  // t0 = (a, b, p), t1 = (a, p, c)
+  const Index t0 = t;
+  const Index t1 = add_triangle(a, p, c);
+  v[t0] = {a, b, p};
+  if (u == kNone) {
+    nbr[t0] = {kNone, t1, n_ab};
+    ref[t0] = {r_bc, -1, r_ab};
+    nbr[t1] = {kNone, n_ca, t0};
+    ref[t1] = {r_bc, r_ca, -1};
+    relink(n_ca, c, a, t1);
+    vt[a] = t0;
+    vt[b] = t0;
+    vt[p] = t0;
+    vt[c] = t1;
+    out = {t0, t1, kNone, kNone};
+    *n = 2;
+    return;
+  }
+  const int k = nbr_index(u, t);
+  const Index d = v[u][k];
+  // u = (d, c, b): edges opposite c is (b, d), opposite b is (d, c)
+  const int kc = vertex_index(u, c), kb = vertex_index(u, b);
+  const Index n_bd = nbr[u][kc], n_dc = nbr[u][kb];
+  const std::int32_t r_bd = ref[u][kc], r_dc = ref[u][kb];
+  // u0 = (d, c, p), u1 = (d, p, b)
+  const Index u0 = u;
+  const Index u1 = add_triangle(d, p, b);
+  v[u0] = {d, c, p};
+  nbr[t0] = {u1, t1, n_ab};
+  ref[t0] = {r_bc, -1, r_ab};
+  nbr[t1] = {u0, n_ca, t0};
+  ref[t1] = {r_bc, r_ca, -1};
+  nbr[u0] = {t1, u1, n_dc};
+  ref[u0] = {r_bc, -1, r_dc};
+  nbr[u1] = {t0, n_bd, u0};
+  ref[u1] = {r_bc, r_bd, -1};
+  relink(n_ca, c, a, t1);
+  relink(n_bd, b, d, u1);
+  vt[a] = t0;
+  vt[b] = t0;
+  vt[p] = t0;
+  vt[c] = t1;
+  vt[d] = u0;
+  out = {t0, t1, u0, u1};
+  *n = 4;
+}
+
+bool Tri::flippable(Index t, int j) const {
+  const Index u = nbr[t][j];
+  if (u == kNone || ref[t][j] >= 0) return false;
+  const Index a = v[t][j], b = v[t][next3(j)], c = v[t][prev3(j)];
+  const int k = nbr_index(u, t);
+  if (k < 0) return false;
+  const Index d = v[u][k];
+  return geometry::orient2d(xy[a], xy[b], xy[d]) > 0 && geometry::orient2d(xy[d], xy[c], xy[a]) > 0;
+}
+
+void Tri::flip(Index t, int j) {
+  const Index u = nbr[t][j];
+  const Index a = v[t][j], b = v[t][next3(j)], c = v[t][prev3(j)];
+  const Index n_ca = nbr[t][next3(j)], n_ab = nbr[t][prev3(j)];
+  const std::int32_t r_ca = ref[t][next3(j)], r_ab = ref[t][prev3(j)];
+  const int k = nbr_index(u, t);
+  const Index d = v[u][k];
+  const int kc = vertex_index(u, c), kb = vertex_index(u, b);
+  const Index n_bd = nbr[u][kc], n_dc = nbr[u][kb];
+  const std::int32_t r_bd = ref[u][kc], r_dc = ref[u][kb];
+  // t' = (a, b, d): opp a (b,d) -> n_bd; opp b (d,a) -> u; opp d (a,b) -> n_ab
+  v[t] = {a, b, d};
+  nbr[t] = {n_bd, u, n_ab};
+  ref[t] = {r_bd, -1, r_ab};
+  // u' = (d, c, a): opp d (c,a) -> n_ca; opp c (a,d) -> t; opp a (d,c) -> n_dc
+  v[u] = {d, c, a};
+  nbr[u] = {n_ca, t, n_dc};
+  ref[u] = {r_ca, -1, r_dc};
+  relink(n_bd, b, d, t);
+  relink(n_ca, c, a, u);
+  vt[a] = t;
+  vt[b] = t;
+  vt[d] = t;
+  vt[c] = u;
+}
+
+WalkResult Tri::walk(Index start, Vec2 p, int max_steps) const {
+  WalkResult r;
+  Index t = start;
+  Index prev = kNone;
+  unsigned rot = 0;
+  for (int step = 0; step < max_steps; ++step) {
+    const auto& tv = v[t];
+    int zeros = 0, zero_j = -1;
+    bool moved = false;
+    const int off = static_cast<int>(rot++ % 3);
+    for (int s = 0; s < 3; ++s) {
+      const int j = (s + off) % 3;
+      if (nbr[t][j] == prev && prev != kNone) {
+        // p cannot be behind the edge we just crossed (it was in front of it); skip the test.
+        continue;
+      }
+      const int o = geometry::orient2d(xy[tv[next3(j)]], xy[tv[prev3(j)]], p);
+      if (o < 0) {
+        if (nbr[t][j] == kNone || ref[t][j] >= 0) {
+          r.kind = WalkResult::kBlocked;
+          r.tri = t;
+          r.local = j;
+          return r;
+        }
+        prev = t;
+        t = nbr[t][j];
+        moved = true;
+        break;
+      }
+      if (o == 0) {
+        ++zeros;
+        zero_j = j;
+      }
+    }
+    if (moved) continue;
+    // Inside the closed triangle: recheck the skipped edge exactly to classify zeros.
+    zeros = 0;
+    int zj[3];
+    for (int j = 0; j < 3; ++j) {
+      const int o = geometry::orient2d(xy[tv[next3(j)]], xy[tv[prev3(j)]], p);
+      if (o < 0) {  // behind the edge we came through: keep walking through it
+        if (nbr[t][j] == kNone || ref[t][j] >= 0) {
+          r.kind = WalkResult::kBlocked;
+          r.tri = t;
+          r.local = j;
+          return r;
+        }
+        prev = t;
+        t = nbr[t][j];
+        moved = true;
+        break;
+      }
+      if (o == 0) zj[zeros++] = j;
+    }
+    if (moved) continue;
+    (void)zero_j;
+    r.tri = t;
+    if (zeros == 0) {
+      r.kind = WalkResult::kInside;
+    } else if (zeros == 1) {
+      r.kind = WalkResult::kOnEdge;
+      r.local = zj[0];
+    } else {
+      // On the vertex shared by the two zero edges: the one that is neither.
+      r.kind = WalkResult::kOnVertex;
+      r.local = 3 - zj[0] - zj[1];
+    }
+    return r;
+  }
+  r.kind = WalkResult::kFailed;
+  r.tri = t;
+  return r;
+}
+
+void Tri::ring(Index x, std::vector<Index>& out) const {
+  const Index t0 = vt[x];
+  if (t0 == kNone) return;
+  // Rotate clockwise first to find the start of an open fan.
+  Index t = t0;
+  Index start = t0;
+  for (int guard = 0; guard < 1 << 16; ++guard) {
+    const int i = vertex_index(t, x);
+    // clockwise neighbour around x: across the edge (x, v[next]) which is edge prev3(i)
+    const Index n = nbr[t][prev3(i)];
+    if (n == kNone) {
+      start = t;
+      break;
+    }
+    if (n == t0) {
+      start = t0;
+      break;
+    }
+    t = n;
+  }
+  t = start;
+  for (int guard = 0; guard < 1 << 16; ++guard) {
+    out.push_back(t);
+    const int i = vertex_index(t, x);
+    // counter-clockwise neighbour: across edge (v[prev], x), which is edge next3(i)
+    const Index n = nbr[t][next3(i)];
+    if (n == kNone || n == start) break;
+    t = n;
+  }
+}
+
+void Tri::compact() {
+  const Index nv = num_vertices();
+  std::vector<Index> vmap(nv, kNone);
+  Index nvn = 0;
+  for (Index i = 0; i < nv; ++i) {
+    if (!(vflag[i] & kVBox)) vmap[i] = nvn++;
+  }
+  const Index nt = num_tri_slots();
+  std::vector<Index> tmap(nt, kNone);
+  Index ntn = 0;
+  for (Index t = 0; t < nt; ++t) {
+    if (alive[t]) tmap[t] = ntn++;
+  }
+  auto shrink = [](auto& vec, const std::vector<Index>& map, Index n) {
+    std::remove_reference_t<decltype(vec)> out;
+    out.reserve(n);
+    for (std::size_t i = 0; i < map.size(); ++i)
+      if (map[i] != kNone) out.push_back(vec[i]);
+    vec.swap(out);
+  };
+  shrink(xy, vmap, nvn);
+  shrink(met, vmap, nvn);
+  shrink(lm, vmap, nvn);
+  shrink(hint, vmap, nvn);
+  shrink(vflag, vmap, nvn);
+  shrink(v, tmap, ntn);
+  shrink(nbr, tmap, ntn);
+  shrink(ref, tmap, ntn);
+  alive.assign(ntn, 1);
+  for (auto& tv : v)
+    for (auto& x : tv) x = vmap[x];
+  for (auto& tn : nbr)
+    for (auto& x : tn) x = (x == kNone) ? kNone : tmap[x];
+  vt.assign(nvn, kNone);
+  for (Index t = 0; t < ntn; ++t)
+    for (Index x : v[t]) vt[x] = t;
+}
+
+}  // namespace amesh::gen
+
+namespace amesh::gen {
+
+std::string check_tri(const Tri& tri) {
+  for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+    if (!tri.alive[t]) continue;
+    const auto& v = tri.v[t];
+    if (geometry::orient2d(tri.xy[v[0]], tri.xy[v[1]], tri.xy[v[2]]) <= 0)
+      return "triangle " + std::to_string(t) + " not positive";
+    for (int j = 0; j < 3; ++j) {
+      const Index u = tri.nbr[t][j];
+      if (u == kNone) continue;
+      if (!tri.alive[u]) return "triangle " + std::to_string(t) + " has dead neighbour";
+      const int k = tri.nbr_index(u, t);
+      if (k < 0) return "asymmetric neighbours " + std::to_string(t) + " " + std::to_string(u);
+      if (tri.edge_index(u, v[next3(j)], v[prev3(j)]) != k)
+        return "neighbour edge mismatch " + std::to_string(t) + " " + std::to_string(u);
+      if (tri.ref[u][k] != tri.ref[t][j]) return "ref mismatch " + std::to_string(t);
+    }
+  }
+  for (Index x = 0; x < tri.num_vertices(); ++x) {
+    const Index t = tri.vt[x];
+    if (t == kNone) continue;
+    if (!tri.alive[t] || tri.vertex_index(t, x) < 0)
+      return "vt wrong at vertex " + std::to_string(x);
+  }
+  return "";
+}
+
+}  // namespace amesh::gen

@@ -1,0 +1,102 @@
+// File: amesh/generate/triangulation.h  (internal to the generator)
+//
+// Tri: the generator's mutable triangulation with explicit adjacency, a per-vertex metric and
+// constrained (boundary) edges. Local numbering as in amesh/mesh/mesh.h: edge j of triangle t
+// is (v[(j+1)%3], v[(j+2)%3]), opposite v[j]; nbr[t][j] is the triangle across it (-1: none);
+// ref[t][j] >= 0 marks a constrained edge (never flipped, never crossed) and is its edge ref.
+// Vertex -> triangle is one incident triangle per vertex (vt), kept valid by every operation.
+//
+// All topological operations keep the triangulation conforming and positively oriented as long
+// as their documented preconditions hold (the callers test orientation with exact predicates).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "amesh/geometry/vec2.h"
+#include "amesh/mesh/mesh.h"
+#include "amesh/metric/metric2.h"
+#include "amesh/metric/metric_field.h"
+
+namespace amesh::gen {
+
+enum VertexFlag : std::uint8_t {
+  kVBoundary = 1,  // on a constrained edge
+  kVCorner = 2,    // must be kept where it is
+  kVBox = 4,       // auxiliary bounding-box vertex (removed after boundary recovery)
+};
+
+inline int next3(int j) { return j == 2 ? 0 : j + 1; }
+inline int prev3(int j) { return j == 0 ? 2 : j - 1; }
+
+struct WalkResult {
+  enum Kind { kInside, kOnEdge, kOnVertex, kBlocked, kFailed } kind = kFailed;
+  Index tri = kNone;  // containing triangle (or the last one before the block)
+  int local = -1;     // edge (kOnEdge / kBlocked) or vertex (kOnVertex) local index
+};
+
+class Tri {
+ public:
+  // Vertices.
+  std::vector<Vec2> xy;
+  std::vector<Metric2> met;
+  std::vector<Sym2> lm;  // ln met, for log-Euclidean averages
+  std::vector<LocateHint> hint;
+  std::vector<std::uint8_t> vflag;
+  std::vector<Index> vt;
+  // Triangles.
+  std::vector<std::array<Index, 3>> v;
+  std::vector<std::array<Index, 3>> nbr;
+  std::vector<std::array<std::int32_t, 3>> ref;
+  std::vector<std::uint8_t> alive;
+
+  Index num_vertices() const { return static_cast<Index>(xy.size()); }
+  Index num_tri_slots() const { return static_cast<Index>(v.size()); }
+
+  Index add_vertex(Vec2 p, const Metric2& m, LocateHint h, std::uint8_t flags);
+  Index add_triangle(Index a, Index b, Index c);  // neighbours -1, refs -1
+  void kill_triangle(Index t);
+
+  bool constrained(Index t, int j) const { return ref[t][j] >= 0; }
+  // Local index of vertex x in t, or -1.
+  int vertex_index(Index t, Index x) const;
+  // Local index j of the edge of t whose ends are {x, y} (either order), or -1.
+  int edge_index(Index t, Index x, Index y) const;
+  // Local index of the edge of t shared with triangle `other`, or -1.
+  int nbr_index(Index t, Index other) const;
+  // Replaces, in triangle t (if any), the neighbour across edge {x, y} by `with`.
+  void relink(Index t, Index x, Index y, Index with);
+
+  // Splits t at the new vertex p (strictly inside t). The three triangles are t and two new
+  // ones, returned in out[0..2]; edge 2 of each (opposite p) is an old edge of t.
+  void split_triangle(Index t, Index p, std::array<Index, 3>& out);
+  // Splits edge j of t at the new vertex p (strictly inside the edge, not constrained unless
+  // split_constrained). Returns the new triangles (2 or 4) in out, count in *n.
+  void split_edge(Index t, int j, Index p, std::array<Index, 4>& out, int* n);
+  // Flips edge j of t (must be interior, unconstrained, the quad strictly convex).
+  // Afterwards t = (a, b, d) and the neighbour u = (d, c, a), where t was (a, b, c) with
+  // a = v[t][j] and d the vertex of u opposite the edge.
+  void flip(Index t, int j);
+  // True when flipping edge j of t gives two positively oriented triangles (exact).
+  bool flippable(Index t, int j) const;
+
+  // Visibility walk from `start` towards p with exact orientation tests; stops at a
+  // constrained edge or the hull (kBlocked). Bounded number of steps (kFailed beyond).
+  WalkResult walk(Index start, Vec2 p, int max_steps = 1 << 20) const;
+
+  // The triangles around vertex x in counter-clockwise order, starting at vt[x] (for a vertex on
+  // the hull the fan starts at its first triangle). Appends to out.
+  void ring(Index x, std::vector<Index>& out) const;
+
+  // Removes dead triangle slots and vertices flagged kVBox (they must have no live triangle).
+  void compact();
+};
+
+}  // namespace amesh::gen
+
+namespace amesh::gen {
+// Debug aid: the first inconsistency found (orientation, neighbour symmetry, vt), or "".
+std::string check_tri(const Tri& tri);
+}  // namespace amesh::gen
