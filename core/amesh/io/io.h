@@ -1,7 +1,7 @@
 // File: amesh/io/io.h
 //
 // Reading and writing meshes and per-vertex fields, the format chosen by file extension:
-//   .mesh (Medit ASCII)  .meshb (Medit binary, versions 2 and 3)  .msh (Gmsh 4.1 ASCII)
+//   .mesh (Medit ASCII)  .meshb (libMeshb binary: read v1-4, written v2-4)  .msh (Gmsh 4.1 ASCII)
 //   .vtu (VTK XML, write only)        fields: .sol (ASCII) / .solb (binary), Gmsh NodeData.
 // A bad file gives PARSE_ERROR naming the problem and the line (ASCII) or byte offset
 // (binary); nothing reads out of bounds, and declared counts are checked against the file
