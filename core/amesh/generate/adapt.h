@@ -41,7 +41,8 @@ enum class Placement {
 struct AdaptOptions {
   Placement placement = Placement::kAdvancingPoint;
   bool aligned = true;         // place along the metric eigenvector nearest the front normal
-  bool smoothing = true;       // metric-aware smoothing + final reconnection
+  bool smoothing = false;      // metric-aware smoothing + final reconnection (off by default: the
+                               // paper's meshes are unsmoothed, and it costs alignment here)
   bool quad_dominant = false;  // merge right-angle triangle pairs into quads
   double gradation = 0.0;      // > 1: bound the metric's growth per unit length (mmg hgrad); 0 off
   double hmin = 0.0;           // > 0: clip metric sizes from below
