@@ -78,21 +78,27 @@ void process(Context& ctx, const std::vector<std::size_t>& ids, const Box& box, 
   const double w = box.x1 - box.x0;
   const double h = box.y1 - box.y0;
   const std::size_t m = ids.size();
-  // Cell size: about one segment per cell, but not smaller than the mean clipped length (so
-  // that a segment spans few cells) and never zero.
-  double mean_len = 0.0;
-  for (std::size_t id : ids) {
-    const auto& s = ctx.segments[id];
-    mean_len += norm(ctx.points[s[1]] - ctx.points[s[0]]);
+  // The part of each segment inside the (padded) box, and the total length of those parts.
+  const double pad0 =
+      1e-9 * std::max(w, h) +
+      1e-13 * std::max({std::abs(box.x0), std::abs(box.x1), std::abs(box.y0), std::abs(box.y1)});
+  const Box padded{box.x0 - pad0, box.y0 - pad0, box.x1 + pad0, box.y1 + pad0};
+  std::vector<std::array<double, 2>> range(m);
+  double total_len = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto& s = ctx.segments[ids[k]];
+    const Vec2 p0 = ctx.points[s[0]];
+    const Vec2 p1 = ctx.points[s[1]];
+    double t0 = 0.0, t1 = 1.0;
+    if (!clip(p0, p1, padded, t0, t1)) t0 = 1.0, t1 = 0.0;  // misses the box
+    range[k] = {t0, t1};
+    if (t1 >= t0) total_len += norm(p1 - p0) * (t1 - t0);
   }
-  mean_len /= static_cast<double>(m);
+  // Cell size: about one segment per cell, enlarged when the segments are so long that they
+  // would make more than about 4 m pieces; never zero.
   double cell = std::sqrt(w * h / static_cast<double>(m));
-  cell =
-      std::max({cell, std::min(mean_len, std::max(w, h)), std::max(w, h) / static_cast<double>(m)});
-  if (!(cell > 0.0) || !std::isfinite(cell)) {
-    brute_force(ctx, ids);
-    return;
-  }
+  cell = std::max(
+      {cell, total_len / (4.0 * static_cast<double>(m)), std::max(w, h) / static_cast<double>(m)});
   const auto cells_along = [&](double len) {
     return static_cast<std::size_t>(std::clamp(std::floor(len / cell) + 1.0, 1.0, 4096.0));
   };
@@ -115,20 +121,23 @@ void process(Context& ctx, const std::vector<std::size_t>& ids, const Box& box, 
     const double f = ch > 0.0 ? std::floor((y - box.y0) / ch) : 0.0;
     return static_cast<std::size_t>(std::clamp(f, 0.0, static_cast<double>(ny - 1)));
   };
-  // (cell, segment) registrations, then grouped by cell.
+  // (cell, segment) registrations, each once (stamp: the last segment registered per cell),
+  // then grouped by cell with a counting sort (segments stay in input order within a cell).
+  const std::size_t ncell = nx * ny;
+  constexpr std::size_t kNoSeg = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> stamp(ncell, kNoSeg);
   std::vector<std::pair<std::size_t, std::size_t>> reg;
   reg.reserve(4 * m);
-  const Box padded{box.x0 - pad, box.y0 - pad, box.x1 + pad, box.y1 + pad};
-  for (std::size_t id : ids) {
+  for (std::size_t n = 0; n < m; ++n) {
+    const std::size_t id = ids[n];
     const auto& s = ctx.segments[id];
     const Vec2 p0 = ctx.points[s[0]];
     const Vec2 p1 = ctx.points[s[1]];
-    double t0 = 0.0, t1 = 1.0;
-    if (!clip(p0, p1, padded, t0, t1)) continue;
+    const double t0 = range[n][0], t1 = range[n][1];
+    if (t1 < t0) continue;
     const double len = norm(p1 - p0) * (t1 - t0);
     const std::size_t pieces =
         static_cast<std::size_t>(std::clamp(std::ceil(len / cell), 1.0, 1e6));
-    const std::size_t first_reg = reg.size();
     for (std::size_t k = 0; k < pieces; ++k) {
       const double ta = t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(pieces);
       const double tb = t0 + (t1 - t0) * static_cast<double>(k + 1) / static_cast<double>(pieces);
@@ -139,31 +148,36 @@ void process(Context& ctx, const std::vector<std::size_t>& ids, const Box& box, 
       const std::size_t iy0 = cell_y(std::min(a.y, b.y) - pad);
       const std::size_t iy1 = cell_y(std::max(a.y, b.y) + pad);
       for (std::size_t iy = iy0; iy <= iy1; ++iy) {
-        for (std::size_t ix = ix0; ix <= ix1; ++ix) reg.emplace_back(iy * nx + ix, id);
+        for (std::size_t ix = ix0; ix <= ix1; ++ix) {
+          const std::size_t c = iy * nx + ix;
+          if (stamp[c] == id) continue;
+          stamp[c] = id;
+          reg.emplace_back(c, id);
+        }
       }
     }
-    // A segment registered twice in one cell by consecutive pieces: drop the repeats.
-    std::sort(reg.begin() + static_cast<std::ptrdiff_t>(first_reg), reg.end());
-    reg.erase(std::unique(reg.begin() + static_cast<std::ptrdiff_t>(first_reg), reg.end()),
-              reg.end());
   }
-  std::sort(reg.begin(), reg.end());
+  std::vector<std::size_t> start(ncell + 1, 0);
+  for (const auto& r : reg) ++start[r.first + 1];
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  std::vector<std::size_t> members(reg.size());
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (const auto& r : reg) members[fill[r.first]++] = r.second;
+  }
   std::vector<std::size_t> cell_ids;
-  for (std::size_t r = 0; r < reg.size() && !ctx.found;) {
-    std::size_t e = r;
-    cell_ids.clear();
-    while (e < reg.size() && reg[e].first == reg[r].first) cell_ids.push_back(reg[e++].second);
-    if (cell_ids.size() >= 2) {
-      if (cell_ids.size() > kBruteForce && cell_ids.size() < m) {
-        const std::size_t c = reg[r].first;
-        const double bx = box.x0 + cw * static_cast<double>(c % nx);
-        const double by = box.y0 + ch * static_cast<double>(c / nx);
-        process(ctx, cell_ids, Box{bx, by, bx + cw, by + ch}, depth + 1);
-      } else {
-        brute_force(ctx, cell_ids);
-      }
+  for (std::size_t c = 0; c < ncell && !ctx.found; ++c) {
+    const std::size_t count = start[c + 1] - start[c];
+    if (count < 2) continue;
+    cell_ids.assign(members.begin() + static_cast<std::ptrdiff_t>(start[c]),
+                    members.begin() + static_cast<std::ptrdiff_t>(start[c + 1]));
+    if (count > kBruteForce && count < m) {
+      const double bx = box.x0 + cw * static_cast<double>(c % nx);
+      const double by = box.y0 + ch * static_cast<double>(c / nx);
+      process(ctx, cell_ids, Box{bx, by, bx + cw, by + ch}, depth + 1);
+    } else {
+      brute_force(ctx, cell_ids);
     }
-    r = e;
   }
 }
 

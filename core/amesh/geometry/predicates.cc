@@ -28,6 +28,9 @@ inline bool lex_less(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < 
 
 int orient2d(Vec2 a, Vec2 b, Vec2 c) {
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
+  // Coincident points (consecutive polyline edges, a walk ending on a vertex) are exactly
+  // collinear; the filters cannot certify a zero, so this skips the exact fallback.
+  if (a == b || b == c || c == a) return 0;
   return static_cast<int>(CGAL::orientation(pt(a), pt(b), pt(c)));
 }
 

@@ -108,5 +108,9 @@ struct Location {
 // mesh or cycles it falls back to a search that always answers for points inside, and gives
 // the nearest boundary point for points outside.
 Location locate(const Mesh& mesh, Vec2 p, Index hint = kNone);
+// (Added notes: triangles only, quads are not searched. The walk costs O(walk length); the
+// fallback scans all triangles, O(n): for many queries outside or behind concave boundaries use
+// amesh::Locator in mesh/locator.h. Barycentrics sum to 1 up to 2 ulps; a point on an edge or
+// vertex gets exact zeros.)
 
 }  // namespace amesh

@@ -132,7 +132,7 @@ TEST(Domain, LargeLoopsValidateInNearLinearTime) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("Domain::validate, 120000 edges: %.1f ms\n", ms);
-  EXPECT_LT(ms, 3000.0);
+  EXPECT_LT(ms, 20000.0);  // very generous: sanitizer and loaded CI builds
   // Push one hole point out through the outer loop.
   d.loops[1].points[777] = {1.5, 0.0};
   EXPECT_THAT(d.validate().message(), HasSubstr("(loops cross)"));

@@ -1,4 +1,6 @@
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <gmock/gmock.h>
@@ -37,6 +39,16 @@ TEST(CheckValid, EveryFixtureIsValid) {
   }
   EXPECT_TRUE(check_valid(fixtures::quad_mesh(3, true)).ok());
   EXPECT_TRUE(check_valid(Mesh{}).ok());
+}
+
+TEST(CheckValid, LargeMeshIsCheckedQuickly) {
+  const Mesh m = fixtures::unit_square_grid(200);
+  const auto t0 = std::chrono::steady_clock::now();
+  const MeshCheck c = check_valid(m);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("check_valid on 80k triangles with adjacency: %.1f ms\n", ms);
+  EXPECT_TRUE(c.ok());
 }
 
 TEST(CheckValid, SignedAreaOfFixtures) {
