@@ -30,3 +30,9 @@ target_link_libraries(amesh-server PRIVATE amesh_service CLI11::CLI11 fmt::fmt)
 target_compile_definitions(amesh-server PRIVATE AMESH_VERSION="${PROJECT_VERSION}")
 amesh_warnings(amesh-server)
 install(TARGETS amesh-server RUNTIME DESTINATION bin)
+
+# amesh_local: the same pipeline in process, for the CLI's --local and the tests.
+add_library(amesh_local src/local.cc)
+add_library(amesh::local ALIAS amesh_local)
+target_link_libraries(amesh_local PUBLIC amesh_service amesh_client PRIVATE fmt::fmt)
+amesh_warnings(amesh_local)

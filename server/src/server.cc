@@ -63,7 +63,10 @@ Expected<std::unique_ptr<AmeshServer>> AmeshServer::start(ServerOptions o) {
 
   if (!o.metrics_listen.empty()) {
     try {
-      s->exposer_ = std::make_unique<prometheus::Exposer>(o.metrics_listen);
+      // Short civetweb timeouts: a scrape is one small request, and stopping waits for them.
+      s->exposer_ = std::make_unique<prometheus::Exposer>(
+          std::vector<std::string>{"listening_ports", o.metrics_listen, "num_threads", "2",
+                                   "request_timeout_ms", "250", "linger_timeout_ms", "0"});
       s->exposer_->RegisterCollectable(s->metrics_->registry());
       const auto ports = s->exposer_->GetListeningPorts();
       s->metrics_port_ = ports.empty() ? 0 : ports.front();
@@ -113,8 +116,10 @@ void AmeshServer::shutdown() {
     // Cancels what is still running; the handlers stop within their polling interval.
     server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(50));
     server_->Wait();
+    log_event(*logger_, log_format_, spdlog::level::debug, "grpc stopped", {});
   }
   exposer_.reset();
+  log_event(*logger_, log_format_, spdlog::level::debug, "metrics stopped", {});
 }
 
 }  // namespace amesh::server

@@ -5,3 +5,5 @@ target_include_directories(amesh_service_test_support PUBLIC ${CMAKE_CURRENT_SOU
 target_link_libraries(amesh_service_test_support PUBLIC amesh_service amesh_client)
 
 amesh_test(upload_test upload_test.cc LIBS amesh_service_test_support)
+amesh_test(service_test service_test.cc LIBS amesh_service_test_support amesh_local
+           nlohmann_json::nlohmann_json)
