@@ -1,6 +1,9 @@
 // THE cross-check: compute_quality agrees with ../shared/eval/evaluate.py on a mesh of the chi
 // case, figure by figure, to 1e-6 relative. Skips (with a message) when the evaluator or
-// python3-numpy is missing.
+// python3-numpy is missing. The meshes are jittered on purpose: on a lattice in the clipped
+// (isotropic) part of chi many edges have a metric length of exactly 1/sqrt2 or 0.5 up to the
+// last bit, and numpy's SIMD tanh/sin/cos round differently from libm, so the percentages of
+// such ties can differ (measured: 15.8% vs 15.1% in [1/sqrt2, sqrt2] on a 20x20 lattice).
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
