@@ -7,3 +7,4 @@ target_link_libraries(amesh_service_test_support PUBLIC amesh_service amesh_clie
 amesh_test(upload_test upload_test.cc LIBS amesh_service_test_support)
 amesh_test(service_test service_test.cc LIBS amesh_service_test_support amesh_local
            nlohmann_json::nlohmann_json)
+amesh_test(tls_auth_test tls_auth_test.cc LIBS amesh_service_test_support)
