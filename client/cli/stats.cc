@@ -1,6 +1,7 @@
 // `amesh stats MESH (--case NAME [--eps E] [--scale S] | --metric BG.mesh BG.sol)`: the quality
 // report of a mesh against a metric (DESIGN.md §4, the figures of shared/eval/evaluate.py),
 // printed as a table, or as JSON with --json; --out writes the JSON, --picture an SVG.
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -25,8 +26,13 @@ struct StatsOptions {
   bool fail_invalid = false;
 };
 
-int run_stats(const StatsOptions& o) {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int run_stats(const StatsOptions& o, int verbosity) {
   const std::string cmd = "stats";
+  auto t0 = std::chrono::steady_clock::now();
   auto mesh = io::read_mesh(o.mesh);
   if (!mesh)
     return fail(cmd, "cannot read " + o.mesh, mesh.status(), input_exit_code(mesh.status()));
@@ -34,9 +40,13 @@ int run_stats(const StatsOptions& o) {
   if (!field)
     return fail(cmd, "bad metric (" + o.metric.describe() + ")", field.status(),
                 input_exit_code(field.status()));
+  if (verbosity > 0)
+    std::cerr << "amesh stats: read " << o.mesh << " and the metric in " << seconds_since(t0)
+              << " s\n";
   QualityOptions qo;
   qo.threads = o.threads;
   const QualityReport report = compute_quality(*mesh, **field, qo);
+  if (verbosity > 0) std::cerr << "amesh stats: report in " << report.compute_seconds << " s\n";
 
   if (!o.out.empty()) {
     if (Status st = write_text_file(o.out, to_json(report) + "\n"); !st.ok())
@@ -86,7 +96,7 @@ void register_stats(CLI::App& app, Context& ctx) {
       std::cerr << sub->help();
       return;
     }
-    ctx.exit_code = run_stats(*o);
+    ctx.exit_code = run_stats(*o, ctx.verbosity);
   });
 }
 

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "amesh/io/io.h"
 #include "amesh/metric/analytic_field.h"
 #include "amesh/quality/quality_report.h"
 #include "quality_test_util.h"
@@ -71,7 +72,8 @@ void cross_check(const Mesh& mesh, std::initializer_list<const MetricField*> fie
       fs::temp_directory_path() / ("amesh_quality_" + tag + "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path mesh_path = dir / "m.mesh", out_path = dir / "out.json";
-  ASSERT_TRUE(testing_util::write_medit(mesh, mesh_path.string()));
+  const Status written = io::write_mesh(mesh, mesh_path.string());
+  ASSERT_TRUE(written.ok()) << written.to_string();
   const std::string cmd = std::string(kPython) + " " + (kShared / "eval" / "evaluate.py").string() +
                           " " + mesh_path.string() + " " + case_name + " --out " +
                           out_path.string() + " >/dev/null";

@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <numbers>
 #include <random>
 #include <string>
@@ -95,23 +93,6 @@ inline Mesh jittered_square(int n, double jitter, double quad_fraction, unsigned
       }
     }
   return m;
-}
-
-// Medit ASCII writer for the tests (vertices, triangles, quadrilaterals; 17 digits).
-inline bool write_medit(const Mesh& m, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return false;
-  std::fprintf(f, "MeshVersionFormatted 2\n\nDimension 2\n\nVertices\n%zu\n", m.xy.size());
-  for (const Vec2& p : m.xy) std::fprintf(f, "%.17g %.17g 0\n", p.x, p.y);
-  std::fprintf(f, "\nTriangles\n%zu\n", m.tri.size());
-  for (const auto& t : m.tri) std::fprintf(f, "%d %d %d 0\n", t[0] + 1, t[1] + 1, t[2] + 1);
-  if (!m.quad.empty()) {
-    std::fprintf(f, "\nQuadrilaterals\n%zu\n", m.quad.size());
-    for (const auto& q : m.quad)
-      std::fprintf(f, "%d %d %d %d 0\n", q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
-  }
-  std::fprintf(f, "\nEnd\n");
-  return std::fclose(f) == 0;
 }
 
 }  // namespace amesh::testing_util
