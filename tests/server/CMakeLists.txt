@@ -12,3 +12,16 @@ amesh_test(server_process_test server_process_test.cc LIBS amesh_service_test_su
            nlohmann_json::nlohmann_json)
 target_compile_definitions(server_process_test PRIVATE AMESH_SERVER_BIN="$<TARGET_FILE:amesh-server>")
 add_dependencies(server_process_test amesh-server)
+
+# A Python client generated from the .proto at test time (Debian's protoc, grpc_python_plugin,
+# python3-grpcio and python3-protobuf); skipped (77) when the Python packages are missing.
+find_program(AMESH_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+if(AMESH_SYSTEM_PYTHON3 AND TARGET gRPC::grpc_python_plugin)
+  add_test(NAME python_client_test
+           COMMAND ${AMESH_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
+                   --server $<TARGET_FILE:amesh-server> --protoc ${Protobuf_PROTOC_EXECUTABLE}
+                   --plugin $<TARGET_FILE:gRPC::grpc_python_plugin> --proto-dir ${AMESH_PROTO_DIR})
+  set_tests_properties(python_client_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
