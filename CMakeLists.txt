@@ -26,6 +26,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
+if(AMESH_BUILD_TESTS)
+  # Before any subdirectory, so that add_test() anywhere (e.g. the CLI's end-to-end tests) counts.
+  enable_testing()
+endif()
+
 add_subdirectory(core)
 if(AMESH_BUILD_SERVICE)
   add_subdirectory(proto)
@@ -34,7 +39,6 @@ if(AMESH_BUILD_SERVICE)
 endif()
 
 if(AMESH_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
