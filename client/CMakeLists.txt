@@ -5,6 +5,7 @@ find_package(gRPC CONFIG REQUIRED)
 
 add_library(amesh_client
   src/client.cc
+  src/connection.cc
   src/error.cc
   src/stream.cc)
 add_library(amesh::client ALIAS amesh_client)
@@ -16,4 +17,9 @@ amesh_warnings(amesh_client)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
+endif()
+
+# The CLI's adapt --local and capabilities --local run the server's pipeline in process.
+if(TARGET amesh)
+  target_link_libraries(amesh PRIVATE amesh_local)
 endif()

@@ -456,4 +456,70 @@ void to_proto(const QualityReport& r, v1::QualityReport* p) {
   p->set_compute_seconds(r.compute_seconds);
 }
 
+QualityReport from_proto(const v1::QualityReport& p) {
+  auto i = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
+  QualityReport r;
+  r.vertices = i(p.vertices());
+  r.triangles = i(p.triangles());
+  r.quads = i(p.quads());
+  r.edges = i(p.edges());
+  r.boundary_edges = i(p.boundary_edges());
+
+  const auto& v = p.validity();
+  r.validity.ok = v.ok();
+  r.validity.orientation_consistent = v.orientation_consistent();
+  r.validity.n_pos = i(v.n_pos());
+  r.validity.n_neg = i(v.n_neg());
+  r.validity.n_zero_area = i(v.n_zero_area());
+  r.validity.area_sum = v.area_sum();
+  r.validity.duplicate_vertices = i(v.duplicate_vertices());
+  r.validity.unused_vertices = i(v.unused_vertices());
+  r.validity.nonmanifold_edges = i(v.nonmanifold_edges());
+  r.validity.min_abs_area = v.min_abs_area();
+  r.validity.first_problem = v.first_problem();
+  r.validity.domain_area = v.domain_area();
+  r.validity.area_ok = v.area_ok();
+  r.validity.bad_indices = i(v.bad_indices());
+
+  const auto& a = p.angles();
+  for (int k = 0; k < a.hist10_size() && k < static_cast<int>(r.angles.hist10.size()); ++k)
+    r.angles.hist10[static_cast<std::size_t>(k)] = i(a.hist10(k));
+  r.angles.pct_gt120 = a.pct_gt120();
+  r.angles.pct_gt150 = a.pct_gt150();
+  r.angles.pct_gt160 = a.pct_gt160();
+  r.angles.pct_70_100 = a.pct_70_100();
+  r.angles.min = a.min();
+  r.angles.max = a.max();
+
+  const auto& e = p.edge_length();
+  r.edge_length.n = i(e.n());
+  r.edge_length.mean = e.mean();
+  r.edge_length.median = e.median();
+  r.edge_length.min = e.min();
+  r.edge_length.max = e.max();
+  r.edge_length.std = e.std();
+  r.edge_length.pct_unit = e.pct_unit();
+  r.edge_length.pct_lt_half = e.pct_lt_half();
+  r.edge_length.pct_gt_2 = e.pct_gt_2();
+
+  const auto& q = p.quality();
+  r.quality.mean = q.mean();
+  r.quality.min = q.min();
+  r.quality.median = q.median();
+  r.quality.pct_lt_half = q.pct_lt_half();
+  r.quality.pct_lt_08 = q.pct_lt_08();
+
+  const auto& al = p.alignment();
+  r.alignment.n_aniso_edges = i(al.n_aniso_edges());
+  r.alignment.pct_aniso_edges = al.pct_aniso_edges();
+  r.alignment.mean_dev_deg = al.mean_dev_deg();
+  r.alignment.median_dev_deg = al.median_dev_deg();
+  r.alignment.pct_within_10deg = al.pct_within_10deg();
+
+  for (const auto& t : p.timings()) r.timings.push_back({t.stage(), t.seconds()});
+  r.metric = p.metric();
+  r.compute_seconds = p.compute_seconds();
+  return r;
+}
+
 }  // namespace amesh::server

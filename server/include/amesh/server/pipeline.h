@@ -62,7 +62,8 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
 // soon as the sink returns false (the client went away).
 bool emit_events(JobOutput& out, const std::function<bool(const v1::AdaptEvent&)>& sink);
 
-// amesh::QualityReport -> its proto, field by field.
+// amesh::QualityReport -> its proto, field by field, and back (from_proto(to_proto(r)) == r).
 void to_proto(const QualityReport& report, v1::QualityReport* out);
+QualityReport from_proto(const v1::QualityReport& report);
 
 }  // namespace amesh::server
