@@ -10,14 +10,17 @@ double cos_angle_at(const Metric2& m, Vec2 p, Vec2 q, Vec2 r) {  // angle at p
   return m.cos_angle(q - p, r - p);
 }
 
-// In-circle determinant of d w.r.t. CCW (a, b, c), all already mapped to metric space and
-// relative to a; scaled to be dimensionless. > 0: d inside.
-double incircle_rel(Vec2 b, Vec2 c, Vec2 d) {
-  const double bb = norm2(b), cc = norm2(c), dd = norm2(d);
+// In-circle test of d against CCW (a, b, c) in the Euclidean space of the constant metric m, with
+// b, c, d given relative to a: mapping by M^{1/2} multiplies the orientation minors by
+// sqrt(det M) > 0 and turns |p|^2 into p^T M p, so no square root of M is needed. Returns a
+// dimensionless value, > 0 when d is inside.
+double incircle_metric(const Metric2& m, Vec2 b, Vec2 c, Vec2 d) {
+  const double bb = m.length2(b), cc = m.length2(c), dd = m.length2(d);
   const double det =
       b.x * (c.y * dd - cc * d.y) - b.y * (c.x * dd - cc * d.x) + bb * (c.x * d.y - c.y * d.x);
   const double scale = std::max({bb, cc, dd});
-  return -det / (scale * scale + 1e-300);  // rows (b, c, d) relative to a: inside <=> det < 0
+  // rows (b, c, d) relative to a: inside <=> det < 0.
+  return -det * m.sqrt_det() / (scale * scale + 1e-300);
 }
 
 }  // namespace
@@ -34,11 +37,12 @@ bool should_flip(const Tri& tri, Index t, int j) {
   const int k = tri.nbr_index(u, t);
   const Index a = tri.v[t][j], b = tri.v[t][next3(j)], c = tri.v[t][prev3(j)];
   const Index d = tri.v[u][k];
-  const Metric2 m = Metric2::exp((tri.lm[a] + tri.lm[b] + tri.lm[c] + tri.lm[d]) * 0.25);
+  // The quad's metric: the mean of its vertex metrics (cheap, SPD, symmetric in the two
+  // configurations so that the test is the same from either side of the edge).
+  const Sym2 s = tri.met[a].sym() + tri.met[b].sym() + tri.met[c].sym() + tri.met[d].sym();
+  const Metric2 m = Metric2::from_sym(s * 0.25);
   const Vec2 pa = tri.xy[a];
-  const Vec2 mb = m.to_metric_space(tri.xy[b] - pa), mc = m.to_metric_space(tri.xy[c] - pa),
-             md = m.to_metric_space(tri.xy[d] - pa);
-  const double ic = incircle_rel(mb, mc, md);
+  const double ic = incircle_metric(m, tri.xy[b] - pa, tri.xy[c] - pa, tri.xy[d] - pa);
   constexpr double kTie = 1e-6;
   if (ic < -kTie) return false;
   if (!tri.flippable(t, j)) return false;

@@ -1,7 +1,7 @@
 // File: amesh/generate/reconnect.h  (internal)
 //
 // Local reconnection (step 7 of DESIGN.md §2): an interior edge is flipped when the flip
-// improves the combined criterion in the metric of the quad (log-Euclidean mean of its four
+// improves the combined criterion in the metric of the quad (the mean of its four
 // vertex metrics): first the Delaunay test in that metric, and for (nearly) co-circular quads
 // the min-max metric angle. Never flips a constrained edge or into an inverted triangle. Every
 // loop has a budget, so reconnection always terminates.

@@ -1,5 +1,7 @@
 #include "amesh/metric/metric2.h"
 
+#include "amesh/metric/sym2_spectral.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,20 +21,23 @@ double diff_of_products(double a, double b, double c, double d) {
 }  // namespace
 
 SymEigen eigen_sym(const Sym2& s) {
+  // Angle-free: eigenvalues and the projector on v1 (sym2_spectral.h), v1 from the projector's
+  // dominant column; one atan2 for phi, no sin/cos/hypot.
+  const SymSpectral sp = sym_spectral(s);
   SymEigen r;
-  const double m = 0.5 * (s.a + s.c);
-  const double h = 0.5 * (s.a - s.c);
-  const double rad = std::hypot(h, s.b);
-  r.lambda1 = m + rad;
-  // The smaller eigenvalue from the determinant when it would cancel.
-  if (m > 0 && rad > 0.5 * m) {
-    r.lambda2 = diff_of_products(s.a, s.c, s.b, s.b) / r.lambda1;
+  r.lambda1 = sp.l1;
+  r.lambda2 = sp.l2;
+  if (sp.p11 >= sp.p22) {
+    const double n = std::sqrt(sp.p11);
+    r.v1 = n > 0 ? Vec2{n, sp.p12 / n} : Vec2{1.0, 0.0};
   } else {
-    r.lambda2 = m - rad;
+    const double n = std::sqrt(sp.p22);
+    r.v1 = Vec2{sp.p12 / n, n};
   }
-  if (r.lambda2 > r.lambda1) r.lambda2 = r.lambda1;
-  r.phi = (rad > 0) ? 0.5 * std::atan2(2.0 * s.b, s.a - s.c) : 0.0;
-  r.v1 = {std::cos(r.phi), std::sin(r.phi)};
+  // Normalise the sign so that phi is in (-pi/2, pi/2].
+  if (r.v1.x < 0 || (r.v1.x == 0 && r.v1.y < 0)) r.v1 = -r.v1;
+  r.v1 = normalized(r.v1);
+  r.phi = std::atan2(r.v1.y, r.v1.x);
   r.v2 = perp(r.v1);
   return r;
 }
@@ -76,23 +81,16 @@ double Metric2::cos_angle(Vec2 u, Vec2 v) const {
 }
 
 Vec2 Metric2::to_metric_space(Vec2 u) const {
-  const SymEigen e = eigen();
-  const double s1 = std::sqrt(std::max(0.0, e.lambda1));
-  const double s2 = std::sqrt(std::max(0.0, e.lambda2));
-  // M^{1/2} u = R diag(sqrt(l)) R^T u
-  const double c1 = s1 * amesh::dot(e.v1, u), c2 = s2 * amesh::dot(e.v2, u);
-  return e.v1 * c1 + e.v2 * c2;
+  // M^{1/2} u with M^{1/2} = sqrt(l1) P1 + sqrt(l2) P2.
+  const SymSpectral sp = sym_spectral(m_);
+  const Sym2 h =
+      spectral_apply(sp, std::sqrt(std::max(0.0, sp.l1)), std::sqrt(std::max(0.0, sp.l2)));
+  return {h.a * u.x + h.b * u.y, h.b * u.x + h.c * u.y};
 }
 
-Sym2 Metric2::log() const {
-  const SymEigen e = eigen();
-  return from_eigen_sym(std::log(e.lambda1), std::log(e.lambda2), e.phi);
-}
+Sym2 Metric2::log() const { return sym_log(*this); }
 
-Metric2 Metric2::exp(const Sym2& s) {
-  const SymEigen e = eigen_sym(s);
-  return from_sym(from_eigen_sym(std::exp(e.lambda1), std::exp(e.lambda2), e.phi));
-}
+Metric2 Metric2::exp(const Sym2& s) { return sym_exp(s); }
 
 Metric2 Metric2::power(double alpha) const { return exp(log() * alpha); }
 
