@@ -162,9 +162,10 @@ Expected<Tri> initial_triangulation(const BoundaryPoints& bp, Context& ctx) {
           return invalid_argument("boundary edge " + std::to_string(e) +
                                   " passes through another boundary point");
         }
-        // Leave u through the edge that the segment crosses: (w, d) if w is left of a->b.
+        // Leave u through the edge that the segment crosses: with c right of a->b and d left,
+        // that is (c, w), opposite d, when w is left, and (w, d), opposite c, when w is right.
         t = u;
-        j = (o > 0) ? tri.vertex_index(u, c) : tri.vertex_index(u, d);
+        j = (o > 0) ? tri.vertex_index(u, d) : tri.vertex_index(u, c);
       }
       // Flip crossing edges whose quads are convex until none crosses.
       int budget = 64 * static_cast<int>(crossing.size()) + 64;
