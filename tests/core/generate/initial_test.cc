@@ -1,15 +1,9 @@
 // Initial triangulation of the boundary points with boundary recovery and removal of the
 // outside (gen::initial_triangulation, DESIGN.md §2 step 2), on adversarial polygons.
 //
-// BUG (found by these tests, core/amesh/generate/initial.cc, boundary recovery): when the walk
-// along a -> b collecting the crossed edges enters triangle u across (c, d) (c right of a->b,
-// d left) and u's third vertex w is LEFT of a->b, the segment leaves u through (c, w), the edge
-// opposite d; the code takes the edge opposite c instead:
-//     j = (o > 0) ? tri.vertex_index(u, c) : tri.vertex_index(u, d);   // should be d : c
-// The walk then strays, and recovery fails ("passes through another boundary point" or
-// "boundary recovery left the box") on any boundary edge crossed by two or more Delaunay edges
-// (here: the comb's bare vertices, the zig-zag, the 3-point channel, the hole near the side,
-// the tiny zig-zag). With the two arguments swapped all these tests pass (checked on a copy).
+// Regression: these polygons exposed a boundary-recovery walk that left a crossed triangle
+// through the wrong edge (fixed in d7fd227); every boundary edge here is crossed by several
+// Delaunay edges of the boundary points.
 #include "amesh/generate/initial.h"
 
 #include <cmath>
