@@ -18,6 +18,7 @@ constexpr double kMerge = 0.5;        // candidates from one vertex closer than 
 constexpr double kEdgeClose = 0.45;   // ... and closer than this to a constrained edge rejected
 constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal is kept
 constexpr double kFillSplit = 1.45;   // fill-in splits edges longer than this
+constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
 
 std::uint64_t dkey(Index a, Index b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
@@ -52,7 +53,7 @@ Vec2 choose_direction(const Metric2& m, Vec2 n, bool aligned) {
 // Metric length along s + t d, t in [0, tmax], and the t where it reaches `target`.
 double step_for_length(Context& ctx, Vec2 s, Vec2 d, double tmax, double target, LocateHint& hint,
                        bool* shortened) {
-  constexpr int kSub = 8;  // 8 sub-intervals x 2-point Gauss = 16 samples
+  constexpr int kSub = 4;  // 4 sub-intervals x 2-point Gauss = 8 samples along the step
   constexpr double g0 = 0.5 - 0.28867513459481287, g1 = 0.5 + 0.28867513459481287;
   const double h = tmax / kSub;
   double acc = 0;
@@ -238,6 +239,12 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats) {
   }
   Inserter ins(tri, ctx, stats);
   std::vector<Candidate> cands;
+  struct Request {
+    Index source;
+    Vec2 n;
+    Index t;
+  };
+  std::vector<Request> requests;
   std::vector<Index> fresh, ring;
   while (!front.empty()) {
     ++stats.generations;
@@ -263,11 +270,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats) {
       const Vec2 pa = tri.xy[f.a], pb = tri.xy[f.b];
       const Vec2 n = normalized(perp(pb - pa));
       if (ap) {
-        for (Index s : {f.a, f.b}) {
-          LocateHint h = tri.hint[s];
-          Placement1 pl = place_point(ctx, tri.xy[s], tri.met[s], h, n, 1.0, opt.aligned);
-          cands.push_back({pl.p, s, t});
-        }
+        requests.push_back({f.a, n, t});
+        requests.push_back({f.b, n, t});
       } else {
         const Vec2 mid = (pa + pb) * 0.5;
         const Metric2 mm = Metric2::exp((tri.lm[f.a] + tri.lm[f.b]) * 0.5);
@@ -275,6 +279,33 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats) {
         Placement1 pl = place_point(ctx, mid, mm, h, n, std::sqrt(3.0) / 2.0, opt.aligned);
         cands.push_back({pl.p, kNone, t});
       }
+    }
+    if (ap) {
+      // One placement per vertex and direction: the two front edges at a vertex usually have
+      // nearly the same normal, and would propose the same point twice.
+      std::stable_sort(requests.begin(), requests.end(),
+                       [](const Request& x, const Request& y) { return x.source < y.source; });
+      for (std::size_t i = 0; i < requests.size();) {
+        std::size_t j = i;
+        while (j < requests.size() && requests[j].source == requests[i].source) ++j;
+        for (std::size_t k = i; k < j; ++k) {
+          if (requests[k].t == kNone) continue;
+          Vec2 nsum = requests[k].n;
+          for (std::size_t m = k + 1; m < j; ++m) {
+            if (requests[m].t != kNone && dot(requests[m].n, requests[k].n) > kSameNormal) {
+              nsum += requests[m].n;
+              requests[m].t = kNone;
+            }
+          }
+          const Index src = requests[k].source;
+          LocateHint h = tri.hint[src];
+          Placement1 pl =
+              place_point(ctx, tri.xy[src], tri.met[src], h, normalized(nsum), 1.0, opt.aligned);
+          cands.push_back({pl.p, src, requests[k].t});
+        }
+        i = j;
+      }
+      requests.clear();
     }
     stats.proposed += static_cast<std::int64_t>(cands.size());
     // Merge near-duplicates proposed from the same vertex by neighbouring edges.
