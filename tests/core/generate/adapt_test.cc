@@ -1,0 +1,441 @@
+// The generator end to end (amesh::adapt): validity, boundary preservation, size conformity in
+// the metric, determinism, cancellation, limits, bad input, progress, quad-dominant output.
+//
+// Observed figures are recorded as test properties (--gtest_output=xml shows them) and quoted
+// in the comments next to the thresholds, which are set with some margin below them.
+#include "amesh/generate/adapt.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "amesh/geometry/predicates.h"
+#include "amesh/metric/analytic_field.h"
+#include "amesh/metric/background_field.h"
+#include "fixtures/fixtures.h"
+#include "gen_test_util.h"
+
+namespace amesh {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using Clock = std::chrono::steady_clock;
+
+std::shared_ptr<const MetricField> analytic(const std::string& name,
+                                            const std::map<std::string, double>& p = {}) {
+  auto f = make_analytic_field(name, p);
+  EXPECT_TRUE(f.has_value()) << f.status().to_string();
+  return f.has_value() ? *f : nullptr;
+}
+
+Domain l_shape() {  // [0,1]^2 minus (0.5,1] x (0.5,1], refs 1..6, 6 corners
+  BoundaryLoop l;
+  l.points = {{0, 0}, {1, 0}, {1, 0.5}, {0.5, 0.5}, {0.5, 1}, {0, 1}};
+  l.edge_refs = {1, 2, 3, 4, 5, 6};
+  l.corner.assign(6, true);
+  Domain d;
+  d.loops.push_back(l);
+  return d;
+}
+
+Domain square_with_round_hole() {  // hole: 64-gon of radius 0.2 at the centre, every vertex kept
+  Domain d = Domain::unit_square();
+  BoundaryLoop h = test::make_loop(test::circle({0.5, 0.5}, 0.2, 64, /*cw=*/true), 5);
+  h.corner.assign(64, true);
+  d.loops.push_back(h);
+  return d;
+}
+
+// Distance from p to the nearest input boundary segment.
+double boundary_distance(const Domain& d, Vec2 p, std::int32_t* ref = nullptr) {
+  double best = 1e300;
+  for (const BoundaryLoop& l : d.loops) {
+    for (std::size_t k = 0; k < l.points.size(); ++k) {
+      const double dist =
+          test::point_segment_distance(p, l.points[k], l.points[(k + 1) % l.points.size()]);
+      if (dist < best) {
+        best = dist;
+        if (ref) *ref = l.edge_refs.empty() ? 0 : l.edge_refs[k];
+      }
+    }
+  }
+  return best;
+}
+
+// % of the unique element edges whose 8-point metric length is within [1/sqrt2 - tol,
+// sqrt2 + tol] (tol = 0: the report's pct_unit).
+double pct_unit_tol(const Mesh& m, const MetricField& f, double tol) {
+  std::vector<std::pair<Index, Index>> edges;
+  auto add = [&](Index a, Index b) { edges.push_back({std::min(a, b), std::max(a, b)}); };
+  for (const auto& t : m.tri)
+    for (int k = 0; k < 3; ++k) add(t[k], t[(k + 1) % 3]);
+  for (const auto& q : m.quad)
+    for (int k = 0; k < 4; ++k) add(q[k], q[(k + 1) % 4]);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  LocateHint h;
+  std::size_t in = 0;
+  for (const auto& [a, b] : edges) {
+    const double l = edge_length(f, m.xy[a], m.xy[b], h, 8);
+    if (l >= std::sqrt(0.5) - tol && l <= std::sqrt(2.0) + tol) ++in;
+  }
+  return edges.empty() ? 0.0 : 100.0 * static_cast<double>(in) / static_cast<double>(edges.size());
+}
+
+struct Figures {
+  Index nv = 0;
+  double seconds = 0;
+};
+
+// Runs adapt and checks everything a valid result must satisfy; fills *out (when given).
+// min_unit: the threshold on the report's % of edges within [1/sqrt2, sqrt2]. Right-angle
+// placement makes hypotenuses of metric length sqrt2 up to rounding, so on structured parts of
+// a mesh (uniform metrics) about half the edges sit at the upper end of that interval and fall
+// on either side of it by a few ulps: there the strict figure is low (square 79.5%, channel
+// 73%), while the same figure with the interval widened by 1e-3 is 100%. So every case also
+// asserts >= 85% within [1/sqrt2 - 1e-3, sqrt2 + 1e-3], and the strict figure is asserted
+// against min_unit, set below the observed value. (The full-scale cross case is the exception:
+// its hypotenuses really are longer, up to 1.45; see PaperCasesOnTheSquare.)
+Figures check_adapt(const std::string& name, const Domain& d,
+                    std::shared_ptr<const MetricField> field, double min_unit = 85.0,
+                    const AdaptOptions& opt = {}, AdaptResult* out = nullptr,
+                    double min_unit_slack = 85.0) {
+  SCOPED_TRACE(name);
+  Figures fig;
+  const auto t0 = Clock::now();
+  auto r = adapt(AdaptInput{d, field}, opt);
+  fig.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_TRUE(r.has_value()) << r.status().to_string();
+  if (!r.has_value()) return fig;
+  Mesh& m = r->mesh;
+  fig.nv = m.num_vertices();
+
+  // Validity, without and with adjacency.
+  MeshCheck chk = check_valid(m);
+  EXPECT_TRUE(chk.ok()) << chk.status().to_string();
+  EXPECT_TRUE(build_adjacency(m).ok());
+  chk = check_valid(m);
+  EXPECT_TRUE(chk.ok()) << chk.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
+
+  // Boundary preserved: every output boundary edge lies on the input boundary (its ends and 7
+  // interior points within 1e-12 of an input segment) and carries the ref of the segment under
+  // its midpoint; their total length is the input perimeter; input corners are output
+  // vertices with their exact coordinates and are flagged as corners.
+  double blen = 0;
+  int off_boundary = 0;
+  for (Index e = 0; e < m.num_edges(); ++e) {
+    const Vec2 a = m.xy[m.edge[e][0]], b = m.xy[m.edge[e][1]];
+    blen += norm(b - a);
+    for (int k = 0; k <= 8; ++k) {
+      const double dist = boundary_distance(d, a + (b - a) * (k / 8.0));
+      if (dist > 1e-12 && off_boundary++ < 5) {
+        ADD_FAILURE() << "boundary edge " << e << " leaves the input boundary by " << dist;
+      }
+    }
+    std::int32_t ref = -1;
+    boundary_distance(d, (a + b) * 0.5, &ref);
+    EXPECT_EQ(m.edge_ref[e], ref) << "boundary edge " << e;
+  }
+  const double perim = test::domain_perimeter(d);
+  EXPECT_NEAR(blen, perim, 1e-12 * perim);
+  for (const BoundaryLoop& l : d.loops) {
+    for (std::size_t k = 0; k < l.corner.size(); ++k) {
+      if (!l.corner[k]) continue;
+      const auto it = std::find(m.xy.begin(), m.xy.end(), l.points[k]);
+      if (it == m.xy.end()) {
+        ADD_FAILURE() << "input corner " << k << " is not an output vertex";
+        continue;
+      }
+      const Index v = static_cast<Index>(it - m.xy.begin());
+      EXPECT_NE(std::find(m.corners.begin(), m.corners.end(), v), m.corners.end())
+          << "input corner " << k << " not in mesh.corners";
+    }
+  }
+  const double area = test::domain_area(d);
+  EXPECT_NEAR(signed_area(m), area, 1e-10 * area);
+
+  // Size conformity in the metric (8-point Gauss, DESIGN.md §4).
+  const auto& el = r->report.edge_length;
+  const std::string p = name + "_";
+  ::testing::Test::RecordProperty(p + "nv", static_cast<int>(m.num_vertices()));
+  ::testing::Test::RecordProperty(p + "nt", static_cast<int>(m.num_triangles()));
+  ::testing::Test::RecordProperty(p + "nq", static_cast<int>(m.num_quads()));
+  ::testing::Test::RecordProperty(p + "len_mean", std::to_string(el.mean));
+  ::testing::Test::RecordProperty(p + "len_median", std::to_string(el.median));
+  ::testing::Test::RecordProperty(p + "len_min", std::to_string(el.min));
+  ::testing::Test::RecordProperty(p + "len_max", std::to_string(el.max));
+  ::testing::Test::RecordProperty(p + "pct_unit", std::to_string(el.pct_unit));
+  const double unit_tol = pct_unit_tol(m, *field, 1e-3);
+  ::testing::Test::RecordProperty(p + "pct_unit_tol1e-3", std::to_string(unit_tol));
+  ::testing::Test::RecordProperty(p + "q_mean", std::to_string(r->report.quality.mean));
+  ::testing::Test::RecordProperty(p + "gt120", std::to_string(r->report.angles.pct_gt120));
+  ::testing::Test::RecordProperty(p + "seconds", std::to_string(fig.seconds));
+  EXPECT_GE(el.median, 0.8);
+  EXPECT_LE(el.median, 1.25);
+  EXPECT_GE(el.pct_unit, min_unit);
+  EXPECT_GE(unit_tol, min_unit_slack);
+  EXPECT_LE(el.max, 2.5);
+  if (out) *out = std::move(*r);
+  return fig;
+}
+
+TEST(Adapt, SquareUniform) {
+  const Figures f =
+      // Observed: 457 vertices, median 1.000, mean 1.106, max 1.4146, 79.5% strict (100% with
+      // 1e-3 slack: the rest are sqrt2 hypotenuses).
+      check_adapt("square_uniform", Domain::unit_square(), analytic("uniform", {{"h", 0.05}}), 70);
+  // An equilateral-ish unit mesh of the unit square at h = 0.05 has ~ 1 / (0.433 h^2) = 460
+  // vertices; right-angle placement gives more (~ 1 / h^2 = 400 cells of two triangles).
+  EXPECT_GT(f.nv, 300);
+  EXPECT_LT(f.nv, 800);
+}
+
+TEST(Adapt, LShapeRamp) {
+  // Observed: 851 vertices, median 1.000, max 1.51, 99.0% within [1/sqrt2, sqrt2].
+  check_adapt("lshape_ramp", l_shape(), analytic("isotropic_ramp", {{"h0", 0.02}, {"growth", 5}}));
+}
+
+TEST(Adapt, SquareWithRoundHole) {
+  // Observed: 696 vertices, median 1.000, max 1.49, min 0.49, 84.4% strict, 94.0% with slack.
+  check_adapt("hole_uniform", square_with_round_hole(), analytic("uniform", {{"h", 0.04}}), 78);
+}
+
+TEST(Adapt, ThinChannel) {
+  // [0,1] x [0,0.02] at h = 0.005: four layers of elements across.
+  // Observed: 1005 vertices, median 1.000, max 1.41421, 73.2% strict, 100% with slack.
+  check_adapt("channel", Domain::rectangle({0, 0}, {1, 0.02}), analytic("uniform", {{"h", 0.005}}),
+              65);
+}
+
+TEST(Adapt, SquareCrossAnisotropic) {
+  // The paper's cross case at a quarter of the tensor (sizes x2: h from 0.01 to 0.2 -> 0.1 cap).
+  // Observed: 353 vertices, median 1.000, max 1.66, 89.5% within [1/sqrt2, sqrt2].
+  check_adapt("square_cross", Domain::unit_square(), analytic("cross", {{"scale", 0.25}}));
+}
+
+TEST(Adapt, SquareDiagSampledBackground) {
+  auto bg = make_sampled_background("diag", {}, 100);
+  ASSERT_TRUE(bg.has_value()) << bg.status().to_string();
+  // Observed: 399 vertices, median 1.000, max 1.96, 87.4% strict, 90.9% with slack.
+  check_adapt("square_diag_bg", Domain::unit_square(), *bg);
+}
+
+TEST(Adapt, LShapeCustomBackground) {
+  // Background: the fixture L-shape [0,2]^2 minus (1,2]^2 (cells 1/8) carrying an anisotropic
+  // metric that turns around the reentrant corner: size 0.04 radially, 0.2 tangentially.
+  Mesh bgm = fixtures::l_shape(8);
+  std::vector<Metric2> met;
+  for (const Vec2& p : bgm.xy) {
+    const double ang = std::atan2(p.y - 1, p.x - 1);
+    met.push_back(Metric2::from_sizes(0.04, 0.2, ang));
+  }
+  auto domain = Domain::from_mesh_boundary(bgm);
+  ASSERT_TRUE(domain.has_value()) << domain.status().to_string();
+  auto bg = BackgroundField::create(bgm, met);
+  ASSERT_TRUE(bg.has_value()) << bg.status().to_string();
+  // Observed: 522 vertices, median 1.000, max 1.77, min 0.40, 91.7% within [1/sqrt2, sqrt2].
+  check_adapt("lshape_bg", *domain, *bg);
+}
+
+TEST(Adapt, PaperCasesOnTheSquare) {
+  // The paper's section 5 metrics at full scale (analytic), each well under a second.
+  // Observed cross: 1266 vertices, median 1.003, mean 1.077, max 1.45, only 71.7% within
+  // [1/sqrt2, sqrt2] (72.6% with 1e-3 slack: 27% of the edges, the hypotenuses, are in
+  // (1.415, 1.45]) -- below the 85% asked of the other cases, asserted at 65%.
+  check_adapt("paper_cross", Domain::unit_square(), analytic("cross"), 65, {}, nullptr, 65);
+  // Observed circle: 1444 vertices, median 1.000, max 1.84, min 0.41, 87.0%.
+  check_adapt("paper_circle", Domain::unit_square(), analytic("circle"));
+  // Observed chi: 6336 vertices in 0.13 s, median 1.000, max 2.20, min 0.26, 93.0%.
+  check_adapt("paper_chi", Domain::unit_square(), analytic("chi"));
+}
+
+TEST(Adapt, Deterministic) {
+  const Domain d = square_with_round_hole();
+  auto f = analytic("cross", {{"scale", 0.25}});
+  auto a = adapt({d, f});
+  auto b = adapt({d, f});
+  ASSERT_TRUE(a.has_value() && b.has_value());
+  ASSERT_EQ(a->mesh.xy.size(), b->mesh.xy.size());
+  ASSERT_EQ(a->mesh.tri.size(), b->mesh.tri.size());
+  EXPECT_EQ(std::memcmp(a->mesh.xy.data(), b->mesh.xy.data(), a->mesh.xy.size() * sizeof(Vec2)), 0);
+  EXPECT_EQ(a->mesh.tri, b->mesh.tri);
+  EXPECT_EQ(a->mesh.edge, b->mesh.edge);
+  EXPECT_EQ(a->mesh.edge_ref, b->mesh.edge_ref);
+  EXPECT_EQ(a->mesh.corners, b->mesh.corners);
+}
+
+TEST(Adapt, CancellationIsPrompt) {
+  // A run that takes a while (uniform h = 0.004 on the square, 63k vertices, 392 polls in 0.7 s
+  // when never cancelled): the predicate says stop on its k-th poll (k = 1: in the boundary
+  // stage; 100, 300: while inserting); adapt must return CANCELLED soon after. Observed
+  // latency: < 0.2 ms.
+  const Domain d = Domain::unit_square();
+  auto f = analytic("uniform", {{"h", 0.004}});
+  for (int k : {1, 100, 300}) {
+    SCOPED_TRACE("k = " + std::to_string(k));
+    int polls = 0;
+    Clock::time_point said_stop{};
+    AdaptOptions opt;
+    opt.compute_report = false;
+    auto r = adapt({d, f}, opt, {}, [&] {
+      if (++polls >= k) {
+        if (polls == k) said_stop = Clock::now();
+        return true;
+      }
+      return false;
+    });
+    const auto now = Clock::now();
+    ASSERT_FALSE(r.has_value());
+    EXPECT_EQ(r.status().code(), StatusCode::kCancelled) << r.status().to_string();
+    ASSERT_GE(polls, k);
+    const double latency = std::chrono::duration<double>(now - said_stop).count();
+    ::testing::Test::RecordProperty("cancel_latency_k" + std::to_string(k),
+                                    std::to_string(latency));
+    EXPECT_LT(latency, 0.25) << "adapt ran " << latency << " s after being told to stop";
+  }
+}
+
+TEST(Adapt, PollsTheCancelPredicateOften) {
+  // The longest stretch without a poll, and from the last poll to the return (the report is
+  // computed after it). Observed on 63k vertices: 41 ms between polls, 96 ms of tail; on 250k
+  // vertices (h = 0.002, not run here): 138 ms and 362 ms, growing with the mesh (the final
+  // reconnect_all and compute_quality are not polled).
+  const Domain d = Domain::unit_square();
+  auto f = analytic("uniform", {{"h", 0.004}});
+  auto last = Clock::now();
+  double gap = 0;
+  int polls = 0;
+  auto r = adapt({d, f}, {}, {}, [&] {
+    const auto now = Clock::now();
+    gap = std::max(gap, std::chrono::duration<double>(now - last).count());
+    last = now;
+    ++polls;
+    return false;
+  });
+  const double tail = std::chrono::duration<double>(Clock::now() - last).count();
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  ::testing::Test::RecordProperty("poll_max_gap", std::to_string(gap));
+  ::testing::Test::RecordProperty("poll_tail", std::to_string(tail));
+  ::testing::Test::RecordProperty("polls", polls);
+  EXPECT_GT(polls, 50);
+  EXPECT_LT(gap, 0.3);
+  EXPECT_LT(tail, 0.3);
+}
+
+TEST(Adapt, MaxVerticesGivesResourceExhausted) {
+  auto f = analytic("uniform", {{"h", 0.05}});
+  for (std::int64_t cap : {50, 100, 300}) {  // 80 boundary points, ~ 460 in all
+    AdaptOptions opt;
+    opt.max_vertices = cap;
+    auto r = adapt({Domain::unit_square(), f}, opt);
+    ASSERT_FALSE(r.has_value()) << "cap " << cap;
+    EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted) << r.status().to_string();
+  }
+}
+
+TEST(Adapt, InvalidInput) {
+  auto f = analytic("uniform", {{"h", 0.05}});
+  {
+    auto r = adapt({Domain::unit_square(), nullptr});
+    ASSERT_FALSE(r.has_value());
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  }
+  {
+    Domain bow;  // self-crossing: (0,0) (1,1) (1,0) (0,1)
+    bow.loops.push_back(test::make_loop({{0, 0}, {1, 1}, {1, 0}, {0, 1}}, 1));
+    auto r = adapt({bow, f});
+    ASSERT_FALSE(r.has_value());
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().to_string();
+  }
+  {
+    Domain none;
+    auto r = adapt({none, f});
+    ASSERT_FALSE(r.has_value());
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().to_string();
+  }
+  for (double g : {0.5, 1.0, -2.0, std::nan("")}) {
+    AdaptOptions opt;
+    opt.gradation = g;
+    auto r = adapt({Domain::unit_square(), f}, opt);
+    ASSERT_FALSE(r.has_value()) << "gradation " << g;
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().to_string();
+  }
+  {
+    AdaptOptions opt;
+    opt.hmin = 0.1;
+    opt.hmax = 0.01;
+    auto r = adapt({Domain::unit_square(), f}, opt);
+    ASSERT_FALSE(r.has_value());
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().to_string();
+  }
+}
+
+TEST(Adapt, ProgressReportsIncreasingVertexCounts) {
+  struct Call {
+    std::string stage;
+    std::int64_t vertices;
+  };
+  std::vector<Call> calls;
+  AdaptOptions opt;
+  auto r = adapt({Domain::unit_square(), analytic("uniform", {{"h", 0.02}})}, opt,
+                 [&](const Progress& p) {
+                   calls.push_back({std::string(p.stage), p.vertices});
+                 });
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  ASSERT_GE(calls.size(), 4u);
+  EXPECT_EQ(calls.front().stage, "boundary");
+  int inserts = 0;
+  for (std::size_t i = 1; i < calls.size(); ++i) {
+    EXPECT_GE(calls[i].vertices, calls[i - 1].vertices)
+        << calls[i - 1].stage << " -> " << calls[i].stage << " at call " << i;
+    if (calls[i].stage == "insert") {
+      ++inserts;
+      if (calls[i - 1].stage == "insert") {
+        EXPECT_GT(calls[i].vertices, calls[i - 1].vertices);
+      }
+    }
+  }
+  EXPECT_GE(inserts, 3);  // one per front generation
+  EXPECT_EQ(calls.back().vertices, r->mesh.num_vertices());
+  EXPECT_EQ(calls[1].stage, "triangulate");
+  EXPECT_EQ(calls[1].vertices, 200);  // the boundary points: 4 sides of 50
+}
+
+TEST(Adapt, QuadDominantCross) {
+  const Domain d = Domain::unit_square();
+  auto f = analytic("cross", {{"scale", 0.25}});
+  AdaptOptions opt;
+  opt.quad_dominant = true;
+  AdaptResult q;
+  // Observed: 242 quads and 152 triangles (76% of the triangles paired), median 0.97, 89.8%.
+  check_adapt("square_cross_quads", d, f, 85, opt, &q);
+  const Mesh& m = q.mesh;
+  ASSERT_GT(m.num_quads(), 0);
+  for (Index i = 0; i < m.num_quads(); ++i) {
+    const auto& v = m.quad[i];
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_GT(geometry::orient2d(m.xy[v[(k + 3) % 4]], m.xy[v[k]], m.xy[v[(k + 1) % 4]]), 0)
+          << "quad " << i << " not strictly convex at corner " << k;
+    }
+  }
+  // Merging only pairs triangles: same vertices as the triangle run, 2 quads + tris = its tris.
+  auto t = adapt({d, f});
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->mesh.xy, m.xy);
+  EXPECT_EQ(t->mesh.num_triangles(), m.num_triangles() + 2 * m.num_quads());
+  const double frac = 2.0 * m.num_quads() / t->mesh.num_triangles();
+  ::testing::Test::RecordProperty("quad_triangle_fraction", std::to_string(frac));
+  EXPECT_GT(frac, 0.3);
+}
+
+}  // namespace
+}  // namespace amesh
