@@ -28,6 +28,7 @@ build_pkgs=(
   prometheus-cpp-dev
   libcgal-dev libgmp-dev libmpfr-dev
   python3 python3-numpy python3-grpcio python3-protobuf python3-matplotlib
+  openssl
 )
 runtime_pkgs=(
   libgrpc++1.51 libprotobuf32 libspdlog1.10 libfmt9
