@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <numbers>
 #include <string>
@@ -28,6 +29,15 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 using Clock = std::chrono::steady_clock;
+
+// CPU time of the calling thread, in seconds: latency figures that a loaded machine (other
+// processes taking the cores) does not inflate. adapt() runs the generator on the caller's
+// thread.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 std::shared_ptr<const MetricField> analytic(const std::string& name,
                                             const std::map<std::string, double>& p = {}) {
@@ -258,6 +268,128 @@ TEST(Adapt, PaperCasesOnTheSquare) {
   check_adapt("paper_chi", Domain::unit_square(), analytic("chi"));
 }
 
+TEST(Adapt, SmoothHoleIsResampledByChords) {
+  // The same 64-gon hole without corner flags (turns of 5.6 deg < corner_angle_deg): one smooth
+  // curve, resampled in the metric; its edges are chords across the input vertices.
+  Domain d = Domain::unit_square();
+  d.loops.push_back(test::make_loop(test::circle({0.5, 0.5}, 0.2, 64, /*cw=*/true), 5));
+  auto r = adapt({d, analytic("uniform", {{"h", 0.04}})});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  Mesh& m = r->mesh;
+  ASSERT_TRUE(build_adjacency(m).ok());
+  EXPECT_TRUE(check_valid(m).ok()) << check_valid(m).status().to_string();
+  int hole_edges = 0;
+  for (Index e = 0; e < m.num_edges(); ++e) {
+    const Vec2 a = m.xy[m.edge[e][0]], b = m.xy[m.edge[e][1]];
+    EXPECT_LE(boundary_distance(d, a), 1e-12) << "edge " << e;
+    EXPECT_LE(boundary_distance(d, b), 1e-12) << "edge " << e;
+    if (m.edge_ref[e] != 5) continue;
+    ++hole_edges;
+    // A chord of the circle of radius 0.2 with length c is within its sagitta of the arc.
+    const double c = norm(b - a);
+    // (plus the gap between the circle and the inscribed 64-gon, 0.2 (1 - cos(pi / 64)))
+    const double sag = 0.2 - std::sqrt(0.04 - c * c / 4) + 0.2 * (1 - std::cos(kPi / 64));
+    EXPECT_LE(boundary_distance(d, (a + b) * 0.5), sag + 1e-12) << "edge " << e;
+  }
+  // Perimeter of the 64-gon 1.2561 / 0.04 = 31.4 -> 31 edges.
+  EXPECT_EQ(hole_edges, 31);
+  // The chords cut into the (convex) hole: the mesh covers a little more than the domain.
+  const double hole = std::abs(test::signed_area(d.loops[1].points));
+  const double area = signed_area(m);
+  EXPECT_GE(area, test::domain_area(d) - 1e-12);
+  EXPECT_LE(area, test::domain_area(d) + 0.02 * hole);
+  EXPECT_GE(r->report.edge_length.pct_unit, 75.0);
+  EXPECT_LE(r->report.edge_length.max, 2.5);
+}
+
+TEST(Adapt, EveryOptionKeepsTheMeshValid) {
+  // Observed (cross at scale 0.25 on the square; vertices, median, max, % strict):
+  //   default          353, 1.000, 1.66, 89.5
+  //   smoothing        353, 0.989, 1.48, 95.4     advancing front  377, 0.988, 1.43, 99.2
+  //   aligned = false  362, 0.999, 1.54, 95.1     hmax = 0.05 on uniform 0.1: as h = 0.05
+  auto cross = analytic("cross", {{"scale", 0.25}});
+  {
+    AdaptOptions o;
+    o.smoothing = true;
+    check_adapt("opt_smoothing", Domain::unit_square(), cross, 85, o);
+  }
+  {
+    AdaptOptions o;
+    o.placement = Placement::kAdvancingFront;
+    check_adapt("opt_advancing_front", Domain::unit_square(), cross, 85, o);
+  }
+  {
+    AdaptOptions o;
+    o.aligned = false;
+    check_adapt("opt_not_aligned", Domain::unit_square(), cross, 85, o);
+  }
+  {
+    // hmax clips the metric: uniform 0.1 with hmax = 0.05 meshes like uniform 0.05 (the report
+    // measures against the unclipped field: lengths are about half).
+    AdaptOptions o;
+    o.hmax = 0.05;
+    o.compute_report = false;
+    auto r = adapt({Domain::unit_square(), analytic("uniform", {{"h", 0.1}})}, o);
+    ASSERT_TRUE(r.has_value()) << r.status().to_string();
+    auto ref = adapt({Domain::unit_square(), analytic("uniform", {{"h", 0.05}})});
+    ASSERT_TRUE(ref.has_value());
+    EXPECT_EQ(r->mesh.num_vertices(), ref->mesh.num_vertices());
+    EXPECT_TRUE(check_valid(r->mesh).ok());
+    EXPECT_EQ(r->report.vertices, 0);  // compute_report = false: no report
+  }
+}
+
+// BUG (core/amesh/generate/adapt.cc): AdaptOptions::gradation is validated but never applied
+// (nothing in core/amesh/generate reads it; metric/gradation.h's apply_gradation works on a
+// background mesh only): gradation = 1.5 gives the very same mesh as 0 (observed: same
+// vertex count, bit for bit the same figures on the cross case). Also, the server accepts
+// gradation = 1 (server/src/upload.cc: "0 = off, or >= 1") which adapt() rejects ("> 1").
+TEST(Adapt, GradationRefinesAroundAJump) {
+  // Size 0.005 in the strip x < 0.1 along the left side, 0.1 elsewhere: a jump by 20 at
+  // x = 0.1. With a gradation of 1.5 the sizes right of the strip must grow gradually: more
+  // vertices.
+  auto f = std::make_shared<test::FnField>(
+      [](Vec2 p) { return Metric2::isotropic(p.x < 0.1 ? 0.005 : 0.1); });
+  AdaptOptions plain, graded;
+  graded.gradation = 1.5;
+  auto a = adapt({Domain::unit_square(), f}, plain);
+  auto b = adapt({Domain::unit_square(), f}, graded);
+  ASSERT_TRUE(a.has_value()) << a.status().to_string();
+  ASSERT_TRUE(b.has_value()) << b.status().to_string();
+  ::testing::Test::RecordProperty("jump_nv_plain", a->mesh.num_vertices());
+  ::testing::Test::RecordProperty("jump_nv_graded", b->mesh.num_vertices());
+  EXPECT_TRUE(check_valid(b->mesh).ok());
+  EXPECT_GT(b->mesh.num_vertices(), a->mesh.num_vertices() * 11 / 10)
+      << "gradation 1.5 did not refine around the jump";
+}
+
+// BUG (core/amesh/generate/advance.cc): a refinement zone inside the domain, away from the
+// boundary, is missed: "too large" is decided from the metrics at the vertices only
+// (triangle_large / fill_long_edges use vertex_edge_length, the geometric law between the two
+// end metrics), so a coarse triangle whose vertices all lie outside a small zone is never
+// refined and no front reaches the zone. Observed, disk of radius r at the centre with size h
+// inside and 0.1 outside (vertices inside the disk / about pi r^2 / h^2 expected, max metric
+// edge length):
+//   r = 0.05, h = 0.02:  0 / 20,     max 4.95      r = 0.1, h = 0.005:  0 / 1257,  max 38.6
+//   r = 0.1,  h = 0.02: 96 / 79,     max 2.44      r = 0.2, h = 0.005: 5919 / 5027, max 5.33
+// A metric check inside the triangle (e.g. edge quadrature with the field, or the metric at the
+// centroid) is needed. (Hessian metrics of smooth solutions usually touch the boundary, which is
+// why the paper cases pass.)
+TEST(Adapt, InteriorRefinementZoneIsFound) {
+  for (auto [r0, h] : {std::pair{0.05, 0.02}, std::pair{0.1, 0.005}}) {
+    const std::string name = "disk_r" + std::to_string(r0) + "_h" + std::to_string(h);
+    auto f = std::make_shared<test::FnField>([r0 = r0, h = h](Vec2 p) {
+      return Metric2::isotropic(norm(p - Vec2{0.5, 0.5}) < r0 ? h : 0.1);
+    });
+    AdaptResult res;
+    check_adapt(name, Domain::unit_square(), f, 70, {}, &res);  // strict 84%: sqrt2 rounding
+    int inside = 0;
+    for (const Vec2& p : res.mesh.xy) inside += norm(p - Vec2{0.5, 0.5}) < r0 ? 1 : 0;
+    ::testing::Test::RecordProperty(name + "_inside", inside);
+    EXPECT_GE(inside, 0.5 * kPi * r0 * r0 / (h * h)) << name;
+  }
+}
+
 TEST(Adapt, Deterministic) {
   const Domain d = square_with_round_hole();
   auto f = analytic("cross", {{"scale", 0.25}});
@@ -283,21 +415,21 @@ TEST(Adapt, CancellationIsPrompt) {
   for (int k : {1, 100, 300}) {
     SCOPED_TRACE("k = " + std::to_string(k));
     int polls = 0;
-    Clock::time_point said_stop{};
+    double said_stop = 0;
     AdaptOptions opt;
     opt.compute_report = false;
     auto r = adapt({d, f}, opt, {}, [&] {
       if (++polls >= k) {
-        if (polls == k) said_stop = Clock::now();
+        if (polls == k) said_stop = thread_cpu_seconds();
         return true;
       }
       return false;
     });
-    const auto now = Clock::now();
+    const double now = thread_cpu_seconds();
     ASSERT_FALSE(r.has_value());
     EXPECT_EQ(r.status().code(), StatusCode::kCancelled) << r.status().to_string();
     ASSERT_GE(polls, k);
-    const double latency = std::chrono::duration<double>(now - said_stop).count();
+    const double latency = now - said_stop;  // CPU seconds
     ::testing::Test::RecordProperty("cancel_latency_k" + std::to_string(k),
                                     std::to_string(latency));
     EXPECT_LT(latency, 0.25) << "adapt ran " << latency << " s after being told to stop";
@@ -305,30 +437,33 @@ TEST(Adapt, CancellationIsPrompt) {
 }
 
 TEST(Adapt, PollsTheCancelPredicateOften) {
-  // The longest stretch without a poll, and from the last poll to the return (the report is
-  // computed after it). Observed on 63k vertices: 41 ms between polls, 96 ms of tail; on 250k
-  // vertices (h = 0.002, not run here): 138 ms and 362 ms, growing with the mesh (the final
-  // reconnect_all and compute_quality are not polled).
+  // The longest stretch of generator work (CPU time of this thread) without a poll, and from
+  // the last poll to the return, without the report (compute_quality, run after the last poll
+  // and on worker threads, is not cancellable). Observed on 63k vertices: 25 ms CPU between polls,
+  // 8-10 ms of tail; on 250k vertices (h = 0.002, not run here): 138 ms between polls and 362
+  // ms of tail with the report (wall clock), growing with the mesh: the final reconnect_all and
+  // compute_quality are not polled.
   const Domain d = Domain::unit_square();
   auto f = analytic("uniform", {{"h", 0.004}});
-  auto last = Clock::now();
-  double gap = 0;
+  AdaptOptions opt;
+  opt.compute_report = false;
+  double last = thread_cpu_seconds(), gap = 0;
   int polls = 0;
-  auto r = adapt({d, f}, {}, {}, [&] {
-    const auto now = Clock::now();
-    gap = std::max(gap, std::chrono::duration<double>(now - last).count());
+  auto r = adapt({d, f}, opt, {}, [&] {
+    const double now = thread_cpu_seconds();
+    gap = std::max(gap, now - last);
     last = now;
     ++polls;
     return false;
   });
-  const double tail = std::chrono::duration<double>(Clock::now() - last).count();
+  const double tail = thread_cpu_seconds() - last;
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
-  ::testing::Test::RecordProperty("poll_max_gap", std::to_string(gap));
-  ::testing::Test::RecordProperty("poll_tail", std::to_string(tail));
+  ::testing::Test::RecordProperty("poll_max_gap_cpu", std::to_string(gap));
+  ::testing::Test::RecordProperty("poll_tail_cpu", std::to_string(tail));
   ::testing::Test::RecordProperty("polls", polls);
   EXPECT_GT(polls, 50);
-  EXPECT_LT(gap, 0.3);
-  EXPECT_LT(tail, 0.3);
+  EXPECT_LT(gap, 0.2);
+  EXPECT_LT(tail, 0.2);
 }
 
 TEST(Adapt, MaxVerticesGivesResourceExhausted) {
