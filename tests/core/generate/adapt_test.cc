@@ -199,14 +199,14 @@ Figures check_adapt(const std::string& name, const Domain& d,
 }
 
 TEST(Adapt, SquareUniform) {
+  // Observed: 457 vertices, median 1.000, mean 1.106, max 1.4146, 79.5% strict (100% with 1e-3
+  // slack: the rest are sqrt2 hypotenuses).
   const Figures f =
-      // Observed: 457 vertices, median 1.000, mean 1.106, max 1.4146, 79.5% strict (100% with
-      // 1e-3 slack: the rest are sqrt2 hypotenuses).
       check_adapt("square_uniform", Domain::unit_square(), analytic("uniform", {{"h", 0.05}}), 70);
-  // An equilateral-ish unit mesh of the unit square at h = 0.05 has ~ 1 / (0.433 h^2) = 460
-  // vertices; right-angle placement gives more (~ 1 / h^2 = 400 cells of two triangles).
-  EXPECT_GT(f.nv, 300);
-  EXPECT_LT(f.nv, 800);
+  // A right-angle mesh (two triangles per h x h cell) has (1/h + 1)^2 = 441 vertices, an
+  // equilateral one about 2 / (sqrt3 h^2) = 462.
+  EXPECT_GT(f.nv, 400);
+  EXPECT_LT(f.nv, 520);
 }
 
 TEST(Adapt, LShapeRamp) {
