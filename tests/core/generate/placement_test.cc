@@ -133,13 +133,12 @@ double band_length(double lo, double x) {  // exact metric length of [0, x] alon
 
 // A fixed number of quadrature samples along the step cannot see a band narrower than their
 // spacing, and the step is cut by linear interpolation inside the sub-interval where the
-// length crosses 1. Observed with 8 samples (kSub = 4 in the lead's working copy): the bands at
-// 0.02 and 0.07 are jumped over (length 10.9: the samples at 0.0197/0.0303 and 0.0697/0.0803
-// straddle them); elsewhere the cut lands at metric length 0.26 (0.03, 0.04), 1.49 (0.05),
-// 0.51 (0.06), 0.75 (0.08). With 16 samples (c9caf8d) the band at 0.05 gave exactly 1.
-// Checked on a copy of advance.cc: 16 samples (kSub = 8) plus bisection, in order, of every
-// piece longer than 0.05 in the metric (as boundary.cc's measure_segment does) passes both
-// band tests (sharp: lengths 1.00-1.62; smooth: 1.000 +- 0.001).
+// length crosses 1. Observed metric lengths of the step for the bands at 0.02 .. 0.08:
+//   8 samples (kSub = 4, 1fa6e6a):  10.9 (jumped), 0.26, 0.26, 1.49, 0.51, 10.9 (jumped), 0.75
+//   16 samples (kSub = 8):          0.14, 0.26, 0.38, 1.00, 3.84, 0.63, 0.75
+// Checked on a copy of advance.cc: 16 samples plus bisection, in order, of every piece longer
+// than 0.05 in the metric (as boundary.cc's measure_segment refines its pieces) passes both
+// band tests (sharp: 1.00-1.62; smooth: 1.000 +- 0.001).
 TEST(Placement, ThinBandShortensTheStep) {
   const Vec2 s{0, 0.5};
   for (double lo : {0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08}) {
@@ -173,9 +172,9 @@ double smooth_length(double xc, double x) {  // composite midpoint rule, 20000 p
   return s * x / n;
 }
 
-// Observed with 8 samples (lead's working copy): lengths 1.11 (xc 0.03), 0.26 (0.045), 0.32
-// (0.05), 1.14 (0.055), 0.51 (0.07), the same by 16-point Gauss: only the first stays within
-// 15% of 1. The design (§2.1) asks for a step "shortened to unit Riemannian length".
+// Observed lengths for xc = 0.03, 0.045, 0.05, 0.055, 0.07 (the same by 16-point Gauss):
+//   8 samples:  1.11, 0.26, 0.32, 1.14, 0.51;   16 samples: 0.94, 0.50, 0.39, 1.00, 0.70.
+// The design (§2.1) asks for a step "shortened to unit Riemannian length".
 TEST(Placement, SmoothThinBandShortensTheStepToUnitLength) {
   const Vec2 s{0, 0.5};
   for (double xc : {0.03, 0.045, 0.05, 0.055, 0.07}) {
