@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """A Python client of amesh.v1, generated from the .proto at test time with Debian's protoc and
 grpc_python_plugin, run against a spawned amesh-server: an adaptation with its quality report,
-an INVALID_ARGUMENT with google.rpc.BadRequest details, GetCapabilities, then SIGTERM -> exit 0.
+an INVALID_ARGUMENT with google.rpc.BadRequest details, GetCapabilities, server reflection,
+then SIGTERM -> exit 0.
 
   python_client_test.py --server BIN --protoc PROTOC --plugin GRPC_PYTHON_PLUGIN --proto-dir DIR
 Exit code 77 (skip) when python3-grpcio or python3-protobuf is missing.
@@ -146,6 +147,16 @@ def main():
         caps = stub.GetCapabilities(pb.GetCapabilitiesRequest(), timeout=10)
         if "chi" not in caps.analytic_metrics or caps.api_version != "amesh.v1":
             fail("capabilities: %s" % caps)
+
+        # Server reflection (grpc.reflection.v1alpha): ListServices, with hand-encoded bytes
+        # (ServerReflectionRequest.list_services = field 7, an empty string).
+        reflect = channel.stream_stream(
+            "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo")
+        answer = next(iter(reflect(iter([b"\x3a\x00"]), timeout=10)))
+        for name in (b"amesh.v1.MeshAdapter", b"grpc.health.v1.Health"):
+            if name not in answer:
+                fail("reflection does not list %s: %r" % (name.decode(), answer))
+        print("reflection lists amesh.v1.MeshAdapter and grpc.health.v1.Health")
         channel.close()
     finally:
         srv.send_signal(signal.SIGTERM)

@@ -529,7 +529,9 @@ TEST(ServiceReal, RemoteIsBitIdenticalToInProcess) {
   ASSERT_TRUE(domain);
   auto field = make_analytic_field("chi");
   ASSERT_TRUE(field);
-  auto direct = amesh::adapt({*domain, *field});
+  // The options the server derives from a default header (the vertex cap is the server's).
+  auto direct = amesh::adapt({*domain, *field},
+                             to_core_options(v1::AdaptOptions(), testing::service_options().limits));
   ASSERT_TRUE(direct) << direct.status().to_string();
   ASSERT_EQ(direct->mesh.xy.size(), remote->mesh.num_vertices());
   for (std::size_t v = 0; v < direct->mesh.xy.size(); ++v) {
@@ -593,6 +595,69 @@ TEST(ServiceReal, MetricFromAField) {
     EXPECT_GE(v, -1.0 - 1e-12);
     EXPECT_LE(v, 1.0 + 1e-12);
   }
+}
+
+// The real generator on a large case (chi with eps / 64, ~300k vertices): a cancel and a deadline
+// each stop it within 100 ms, and the worker serves the next call.
+AdaptFn timed_real_adapt(std::atomic<std::int64_t>* returned_ns, std::atomic<int>* calls) {
+  return [returned_ns, calls](const AdaptInput& i, const AdaptOptions& o, const ProgressFn& p,
+                              const CancelFn& c) {
+    calls->fetch_add(1);
+    auto r = amesh::adapt(i, o, p, c);
+    returned_ns->store(testing::steady_ns());
+    return r;
+  };
+}
+
+TEST(ServiceReal, CancelStopsTheRealGeneratorWithin100ms) {
+  std::atomic<std::int64_t> returned{0};
+  std::atomic<int> calls{0};
+  TestServer ts(testing::service_options(timed_real_adapt(&returned, &calls), 1, 0));
+  auto c = ts.client();
+  std::atomic<std::int64_t> cancel_at{0};
+  std::atomic<bool> meshing{false};
+  auto fut = std::async(std::launch::async, [&] {
+    return c.adapt(
+        testing::square_job("chi", {{"scale", 64}}),
+        [&](const v1::Progress& p) {
+          if (p.stage() == "insert") meshing.store(true);
+        },
+        in(60s), [&] { return cancel_at.load() != 0; });
+  });
+  for (int k = 0; k < 20000 && !meshing.load(); ++k) std::this_thread::sleep_for(1ms);
+  ASSERT_TRUE(meshing.load()) << "the generator never reached the insertion stage";
+  std::this_thread::sleep_for(100ms);
+  cancel_at.store(testing::steady_ns());
+  auto r = fut.get();
+  ASSERT_FALSE(r) << "finished before the cancel: make the case larger";
+  EXPECT_EQ(r.error().code, grpc::StatusCode::CANCELLED);
+  for (int k = 0; k < 2000 && returned.load() == 0; ++k) std::this_thread::sleep_for(1ms);
+  const double stop_ms = static_cast<double>(returned.load() - cancel_at.load()) / 1e6;
+  EXPECT_LT(stop_ms, 100.0) << "amesh::adapt returned " << stop_ms << " ms after the cancel";
+  RecordProperty("cancel_stop_ms", std::to_string(stop_ms));
+  auto next = c.adapt(testing::square_job("uniform", {{"h", 0.1}}), {}, in(30s));
+  ASSERT_TRUE(next) << next.error().to_string();
+  EXPECT_EQ(calls.load(), 2);
+}
+
+TEST(ServiceReal, DeadlineStopsTheRealGeneratorWithin100ms) {
+  std::atomic<std::int64_t> returned{0};
+  std::atomic<int> calls{0};
+  TestServer ts(testing::service_options(timed_real_adapt(&returned, &calls), 1, 0));
+  auto c = ts.client();
+  const auto deadline = in(400ms);
+  auto r = c.adapt(testing::square_job("chi", {{"scale", 64}}), {}, deadline);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, grpc::StatusCode::DEADLINE_EXCEEDED);
+  for (int k = 0; k < 2000 && returned.load() == 0; ++k) std::this_thread::sleep_for(1ms);
+  const auto sys_now = std::chrono::system_clock::now();
+  const std::int64_t deadline_steady =
+      testing::steady_ns() -
+      std::chrono::duration_cast<std::chrono::nanoseconds>(sys_now - deadline).count();
+  const double late_ms = static_cast<double>(returned.load() - deadline_steady) / 1e6;
+  EXPECT_LT(late_ms, 100.0) << "amesh::adapt returned " << late_ms << " ms after the deadline";
+  auto next = c.adapt(testing::square_job("uniform", {{"h", 0.1}}), {}, in(30s));
+  ASSERT_TRUE(next) << next.error().to_string();
 }
 
 }  // namespace
