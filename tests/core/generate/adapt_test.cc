@@ -264,7 +264,8 @@ TEST(Adapt, PaperCasesOnTheSquare) {
   check_adapt("paper_cross", Domain::unit_square(), analytic("cross"), 65, {}, nullptr, 65);
   // Observed circle: 1444 vertices, median 1.000, max 1.84, min 0.41, 87.0%.
   check_adapt("paper_circle", Domain::unit_square(), analytic("circle"));
-  // Observed chi: 6336 vertices in 0.13 s, median 1.000, max 2.20, min 0.26, 93.0%.
+  // Observed chi: 6336 vertices in 0.13 s, median 1.000, max 2.20, min 0.26, 93.0% (8 step
+  // samples, 1fa6e6a); with 16 step samples: 6369 vertices, max 2.69 (fails the 2.5 bound).
   check_adapt("paper_chi", Domain::unit_square(), analytic("chi"));
 }
 
@@ -372,6 +373,7 @@ TEST(Adapt, GradationRefinesAroundAJump) {
 // edge length):
 //   r = 0.05, h = 0.02:  0 / 20,     max 4.95      r = 0.1, h = 0.005:  0 / 1257,  max 38.6
 //   r = 0.1,  h = 0.02: 96 / 79,     max 2.44      r = 0.2, h = 0.005: 5919 / 5027, max 5.33
+// (With 16 step samples instead of 8 the second case gets 1590 vertices but max 3.2.)
 // A metric check inside the triangle (e.g. edge quadrature with the field, or the metric at the
 // centroid) is needed. (Hessian metrics of smooth solutions usually touch the boundary, which is
 // why the paper cases pass.)
