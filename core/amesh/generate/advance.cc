@@ -50,26 +50,51 @@ Vec2 choose_direction(const Metric2& m, Vec2 n, bool aligned) {
   return best;
 }
 
-// Metric length along s + t d, t in [0, tmax], and the t where it reaches `target`.
+// Walks [t0, t1] of s + t d in `sub` pieces with 2-point Gauss each, accumulating metric length in
+// *acc; returns the t where *acc reaches `target` (refining the piece where it does while that
+// piece is long in the metric, so a thin feature inside one piece is located), or t1.
+double walk_length(Context& ctx, Vec2 s, Vec2 d, double t0, double t1, int sub, double target,
+                   double* acc, LocateHint& hint, int depth, bool* reached) {
+  constexpr double g0 = 0.5 - 0.28867513459481287, g1 = 0.5 + 0.28867513459481287;
+  const double h = (t1 - t0) / sub;
+  double prev_l = 0;
+  for (int i = 0; i < sub; ++i) {
+    const double a = t0 + i * h;
+    const Vec2 e = d * h;
+    const double l = 0.5 * (ctx.metric(s + d * (a + g0 * h), hint).length(e) +
+                            ctx.metric(s + d * (a + g1 * h), hint).length(e));
+    if (*acc + l >= target) {
+      if (l > 0.125 && depth < 6) {
+        // Refine where the length is reached, from the previous piece on: a sharp feature that
+        // starts between that piece's samples would otherwise be missed there.
+        double from = a;
+        if (i > 0) {
+          from = a - h;
+          *acc -= prev_l;
+        }
+        const double r = walk_length(ctx, s, d, from, a + h, i > 0 ? 8 : 4, target, acc, hint,
+                                     depth + 1, reached);
+        if (*reached) return r;
+        prev_l = 0;
+        continue;  // the finer pieces summed to less: go on
+      }
+      *reached = true;
+      return a + h * std::clamp((target - *acc) / l, 0.0, 1.0);
+    }
+    *acc += l;
+    prev_l = l;
+  }
+  return t1;
+}
+
+// The t in [0, tmax] where the metric length along s + t d reaches `target` (tmax if never).
 double step_for_length(Context& ctx, Vec2 s, Vec2 d, double tmax, double target, LocateHint& hint,
                        bool* shortened) {
-  constexpr int kSub = 4;  // 4 sub-intervals x 2-point Gauss = 8 samples along the step
-  constexpr double g0 = 0.5 - 0.28867513459481287, g1 = 0.5 + 0.28867513459481287;
-  const double h = tmax / kSub;
   double acc = 0;
-  for (int i = 0; i < kSub; ++i) {
-    const double t0 = i * h;
-    const Vec2 e = d * h;
-    const double l = 0.5 * (ctx.metric(s + d * (t0 + g0 * h), hint).length(e) +
-                            ctx.metric(s + d * (t0 + g1 * h), hint).length(e));
-    if (acc + l >= target) {
-      *shortened = true;
-      return t0 + h * std::clamp((target - acc) / l, 0.0, 1.0);
-    }
-    acc += l;
-  }
-  *shortened = false;
-  return tmax;
+  bool reached = false;
+  const double t = walk_length(ctx, s, d, 0.0, tmax, 8, target, &acc, hint, 0, &reached);
+  *shortened = reached;
+  return reached ? t : tmax;
 }
 
 struct Candidate {

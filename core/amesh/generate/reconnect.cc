@@ -18,9 +18,11 @@ double incircle_metric(const Metric2& m, Vec2 b, Vec2 c, Vec2 d) {
   const double bb = m.length2(b), cc = m.length2(c), dd = m.length2(d);
   const double det =
       b.x * (c.y * dd - cc * d.y) - b.y * (c.x * dd - cc * d.x) + bb * (c.x * d.y - c.y * d.x);
-  const double scale = std::max({bb, cc, dd});
+  // Scaled by the product of the squared diagonals (|c - b|^2 |d - a|^2), which is the same from
+  // either side of the edge and after the flip, so the test is exactly antisymmetric under it.
+  const double scale = m.length2(c - b) * dd;
   // rows (b, c, d) relative to a: inside <=> det < 0.
-  return -det * m.sqrt_det() / (scale * scale + 1e-300);
+  return -det * m.sqrt_det() / (scale + 1e-300);
 }
 
 }  // namespace
