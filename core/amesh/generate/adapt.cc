@@ -9,6 +9,8 @@
 #include "amesh/generate/quads.h"
 #include "amesh/generate/reconnect.h"
 #include "amesh/generate/smooth.h"
+#include "amesh/metric/background_field.h"
+#include "amesh/metric/gradation.h"
 
 namespace amesh {
 namespace {
@@ -71,7 +73,30 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   AMESH_RETURN_IF_ERROR(input.domain.validate());
   AdaptResult result;
   StageClock clock(result.timings);
-  gen::Context ctx(*input.metric, options, progress, cancel);
+  std::shared_ptr<const MetricField> field = input.metric;
+  if (options.gradation > 1.0) {
+    // Gradation bounds the metric's growth along edges, which needs a mesh to grade on: the
+    // metric is sampled on a first mesh generated for it, graded there (mmg's hgrad / BAMG's
+    // ratio), and the final mesh generated from that background.
+    AdaptOptions first = options;
+    first.gradation = 0.0;
+    first.compute_report = false;
+    first.quad_dominant = false;
+    AMESH_ASSIGN_OR_RETURN(AdaptResult pre, adapt(input, first, progress, cancel));
+    std::vector<Metric2> metrics(pre.mesh.xy.size());
+    LocateHint h;
+    for (std::size_t i = 0; i < metrics.size(); ++i) {
+      metrics[i] = input.metric->at(pre.mesh.xy[i], h);
+      if (options.hmin > 0 || options.hmax > 0)
+        metrics[i] = metrics[i].clipped(options.hmin, options.hmax);
+    }
+    AMESH_RETURN_IF_ERROR(apply_gradation(pre.mesh, metrics, options.gradation));
+    AMESH_ASSIGN_OR_RETURN(auto bg,
+                           BackgroundField::create(std::move(pre.mesh), std::move(metrics)));
+    field = std::shared_ptr<const MetricField>(std::move(bg));
+    clock.lap("gradation");
+  }
+  gen::Context ctx(*field, options, progress, cancel);
 
   ctx.progress("boundary", 0.0, 0);
   AMESH_ASSIGN_OR_RETURN(gen::BoundaryPoints bp, gen::discretize_boundary(input.domain, ctx));
@@ -83,7 +108,15 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   gen::AdvanceStats stats;
   AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats));
   clock.lap("insert");
-  AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats));
+  // Where fronts met, or a fine zone lies inside coarse triangles, split the long edges and
+  // advance again from the new points (a few rounds).
+  std::vector<Index> seeds;
+  for (int round = 0; round < 4; ++round) {
+    seeds.clear();
+    AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats, &seeds));
+    if (seeds.empty() || round == 3) break;
+    AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds));
+  }
   stats.flips += gen::reconnect_all(tri, 8);
   clock.lap("fill");
   if (options.smoothing) {

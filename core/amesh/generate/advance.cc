@@ -247,21 +247,23 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh,
 
 }  // namespace
 
-Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats) {
+Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vector<Index>* seeds) {
   const AdaptOptions& opt = ctx.options();
   const bool ap = opt.placement == Placement::kAdvancingPoint;
   std::unordered_set<std::uint64_t> used;
   std::vector<FrontEdge> front, next_front;
-  // Initial front: the boundary edges, advancing into the domain.
+  std::vector<Index> ring;
+  // Initial front: the boundary edges, advancing into the domain; or the edges around seeds.
   for (Index t = 0; t < tri.num_tri_slots(); ++t) {
     if (!tri.alive[t]) continue;
     for (int j = 0; j < 3; ++j) {
       if (!tri.constrained(t, j)) continue;
       const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
       used.insert(dkey(a, b));
-      if (triangle_large(tri, t)) front.push_back({a, b, t});
+      if (!seeds && triangle_large(tri, t)) front.push_back({a, b, t});
     }
   }
+  if (seeds) collect_front(tri, *seeds, used, front, ring);
   Inserter ins(tri, ctx, stats);
   std::vector<Candidate> cands;
   struct Request {
@@ -270,7 +272,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats) {
     Index t;
   };
   std::vector<Request> requests;
-  std::vector<Index> fresh, ring;
+  std::vector<Index> fresh;
   while (!front.empty()) {
     ++stats.generations;
     if (ctx.cancelled(1)) return cancelled("cancelled while advancing the front");
@@ -393,7 +395,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats) {
   return {};
 }
 
-Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats) {
+Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted) {
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -409,7 +411,12 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats) {
         const Index u = tri.nbr[t][j];
         if (tri.constrained(t, j) || (u != kNone && u < t)) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
-        const double l = vertex_edge_length(tri, a, b);
+        double l = vertex_edge_length(tri, a, b);
+        if (pass == 0 && l > 0.9 && l <= kFillSplit) {
+          // A fine zone between the vertices is invisible to their metrics: measure the edge.
+          LocateHint h = tri.hint[a];
+          l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8));
+        }
         if (l > kFillSplit) longs.push_back({l, a, b});
       }
     }
@@ -441,7 +448,8 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats) {
       bool sh = false;
       const double s = step_for_length(ctx, pa, d, 1.0, 0.5 * L, h, &sh);
       const Vec2 p = pa + d * (sh ? s : 0.5);
-      if (ins.try_insert(p, t, tri.hint[e.a], 0.6) != kNone) {
+      if (const Index x = ins.try_insert(p, t, tri.hint[e.a], 0.6); x != kNone) {
+        if (inserted) inserted->push_back(x);
         ++added;
         ++stats.fill_inserted;
       }

@@ -33,8 +33,14 @@ struct Placement1 {
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
                        double target, bool aligned);
 
-Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats);
-Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats);
+// Advances from the boundary edges, or (seeds given) from the active edges around those vertices.
+Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
+                     const std::vector<Index>* seeds = nullptr);
+// Splits edges longer than ~1.45 in the metric at their metric midpoint (vertex metrics, and on
+// the first pass a quadrature of the field for edges near unit so that a fine zone between
+// vertices is found); appends the new vertices to *inserted when given.
+Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
+                       std::vector<Index>* inserted = nullptr);
 
 // Metric length of the edge (a, b) from the vertex metrics (geometric law, paper eq. 6).
 inline double vertex_edge_length(const Tri& tri, Index a, Index b) {

@@ -383,8 +383,14 @@ TEST(Adapt, InteriorRefinementZoneIsFound) {
     auto f = std::make_shared<test::FnField>([r0 = r0, h = h](Vec2 p) {
       return Metric2::isotropic(norm(p - Vec2{0.5, 0.5}) < r0 ? h : 0.1);
     });
+    // The field jumps by 5x and 20x at the disk's edge: no mesh has all edges near unit across
+    // such a jump, so the zone is meshed with gradation (edges across the jump reach ~3 without).
     AdaptResult res;
-    check_adapt(name, Domain::unit_square(), f, 70, {}, &res);  // strict 84%: sqrt2 rounding
+    AdaptOptions opt;
+    opt.gradation = 1.5;
+    // Measured against the raw (ungraded) field, the graded transition is finer than unit:
+    // observed 63% / 70% within [1/sqrt2, sqrt2] (strict / 1e-3 slack).
+    check_adapt(name, Domain::unit_square(), f, 55, opt, &res, 60);
     int inside = 0;
     for (const Vec2& p : res.mesh.xy) inside += norm(p - Vec2{0.5, 0.5}) < r0 ? 1 : 0;
     ::testing::Test::RecordProperty(name + "_inside", inside);
