@@ -25,3 +25,11 @@ if(AMESH_SYSTEM_PYTHON3 AND TARGET gRPC::grpc_python_plugin)
                    --plugin $<TARGET_FILE:gRPC::grpc_python_plugin> --proto-dir ${AMESH_PROTO_DIR})
   set_tests_properties(python_client_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
+
+# Benchmark (not a test): remote vs in-process on chi and chi eps/64, streaming MB/s, server
+# memory per request. Built on demand: --target amesh_remote_bench.
+add_executable(amesh_remote_bench EXCLUDE_FROM_ALL bench/remote_bench.cc)
+target_link_libraries(amesh_remote_bench PRIVATE amesh_service_test_support amesh_local
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(amesh_remote_bench PRIVATE AMESH_SERVER_BIN="$<TARGET_FILE:amesh-server>")
+add_dependencies(amesh_remote_bench amesh-server)

@@ -20,6 +20,7 @@ class Process {
   Process& operator=(const Process&) = delete;
 
   bool started() const { return pid_ > 0; }
+  int pid() const { return static_cast<int>(pid_); }
   void signal(int sig) const;
   // Waits up to timeout_ms for the exit; its exit code, or -1 on timeout / signal death.
   int wait(int timeout_ms);
