@@ -33,3 +33,10 @@ target_link_libraries(amesh_remote_bench PRIVATE amesh_service_test_support ames
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(amesh_remote_bench PRIVATE AMESH_SERVER_BIN="$<TARGET_FILE:amesh-server>")
 add_dependencies(amesh_remote_bench amesh-server)
+
+# A real ~1M-vertex result (about a minute): label "slow", excluded with ctest -LE slow.
+add_executable(service_slow_test service_slow_test.cc)
+target_link_libraries(service_slow_test PRIVATE amesh_service_test_support amesh_local
+                      GTest::gtest GTest::gtest_main)
+amesh_warnings(service_slow_test)
+gtest_discover_tests(service_slow_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 1200)
