@@ -34,7 +34,7 @@ target_link_libraries(amesh_remote_bench PRIVATE amesh_service_test_support ames
 target_compile_definitions(amesh_remote_bench PRIVATE AMESH_SERVER_BIN="$<TARGET_FILE:amesh-server>")
 add_dependencies(amesh_remote_bench amesh-server)
 
-# A real ~1M-vertex result (about a minute): label "slow", excluded with ctest -LE slow.
+# A real ~1M-vertex result (about a minute): label "slow", runs only with AMESH_SLOW_TESTS=1.
 add_executable(service_slow_test service_slow_test.cc)
 target_link_libraries(service_slow_test PRIVATE amesh_service_test_support amesh_local
                       GTest::gtest GTest::gtest_main)

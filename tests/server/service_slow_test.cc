@@ -1,5 +1,9 @@
-// Slow (ctest label "slow", not in the fast suite): a real ~1M-vertex result — chi with eps/170 —
-// streamed through the server in chunks, bit-identical to the in-process pipeline.
+// Slow (ctest label "slow"; about a minute in a release build): a real ~1M-vertex result — chi
+// with eps/170 — streamed through the server in chunks, bit-identical to the in-process
+// pipeline. Skipped unless AMESH_SLOW_TESTS=1, so that the default suite stays fast:
+//   AMESH_SLOW_TESTS=1 ctest --test-dir build -L slow
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 
 #include "amesh/server/local.h"
@@ -9,6 +13,9 @@ namespace amesh::server {
 namespace {
 
 TEST(ServiceSlow, MillionVertexChiStreamsAndMatchesLocal) {
+  const char* slow = std::getenv("AMESH_SLOW_TESTS");
+  if (slow == nullptr || std::string(slow) != "1")
+    GTEST_SKIP() << "slow test: set AMESH_SLOW_TESTS=1 to run it";
   auto opt = testing::service_options({}, 1, 0);
   opt.limits.max_vertices = 5'000'000;
   testing::TestServer ts(opt);
