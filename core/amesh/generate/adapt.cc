@@ -113,7 +113,7 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   std::vector<Index> seeds;
   for (int round = 0; round < 4; ++round) {
     seeds.clear();
-    AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats, &seeds));
+    AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2));
     if (seeds.empty() || round == 3) break;
     AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds));
   }

@@ -18,6 +18,8 @@ constexpr double kMerge = 0.5;        // candidates from one vertex closer than 
 constexpr double kEdgeClose = 0.45;   // ... and closer than this to a constrained edge rejected
 constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal is kept
 constexpr double kFillSplit = 1.45;   // fill-in splits edges longer than this
+constexpr double kQuickClose =
+    0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
 
 std::uint64_t dkey(Index a, Index b) {
@@ -64,7 +66,7 @@ double walk_length(Context& ctx, Vec2 s, Vec2 d, double t0, double t1, int sub, 
     const double l = 0.5 * (ctx.metric(s + d * (a + g0 * h), hint).length(e) +
                             ctx.metric(s + d * (a + g1 * h), hint).length(e));
     if (*acc + l >= target) {
-      if (l > 0.125 && depth < 6) {
+      if (l > 0.3 && depth < 6) {  // far above the 1/8 a piece of a unit step should have
         // Refine where the length is reached, from the previous piece on: a sharp feature that
         // starts between that piece's samples would otherwise be missed there.
         double from = a;
@@ -173,6 +175,15 @@ class Inserter {
     }
     stats_.flips += reconnect_from(tri_, stack_, 256);
     return x;
+  }
+
+  // Cheap test before a full placement: is p, with the metric m of its source, outside (walk
+  // blocked) or closer than `limit` to an existing vertex?
+  bool quick_reject(Vec2 p, const Metric2& m, Index start, double limit) {
+    if (!is_finite(p)) return true;
+    const WalkResult w = tri_.walk(start, p, 1 << 12);
+    if (w.kind != WalkResult::kInside && w.kind != WalkResult::kOnEdge) return true;
+    return too_near(p, m, w.tri, limit);
   }
 
  private:
@@ -325,6 +336,19 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
             }
           }
           const Index src = requests[k].source;
+          // A first guess with the source's metric: when it already lands clearly too close
+          // to a vertex (fronts meeting, or the neighbour's point of this generation), the
+          // iterated placement and its step check would be wasted.
+          {
+            const Vec2 nn = normalized(nsum);
+            const Metric2& ms = tri.met[src];
+            const Vec2 d0 = choose_direction(ms, nn, opt.aligned);
+            const Vec2 p0 = tri.xy[src] + d0 * (1.0 / std::max(1e-300, ms.length(d0)));
+            if (kQuickClose > 0 && ins.quick_reject(p0, ms, tri.vt[src], kQuickClose)) {
+              ++stats.rejected_close;
+              continue;
+            }
+          }
           LocateHint h = tri.hint[src];
           Placement1 pl =
               place_point(ctx, tri.xy[src], tri.met[src], h, normalized(nsum), 1.0, opt.aligned);
@@ -395,7 +419,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   return {};
 }
 
-Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted) {
+Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted,
+                       bool measure_hidden) {
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -412,10 +437,10 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         if (tri.constrained(t, j) || (u != kNone && u < t)) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
         double l = vertex_edge_length(tri, a, b);
-        if (pass == 0 && l > 0.9 && l <= kFillSplit) {
+        if (measure_hidden && pass == 0 && l > 0.6 && l <= kFillSplit) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
-          l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8));
+          l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4));
         }
         if (l > kFillSplit) longs.push_back({l, a, b});
       }
@@ -447,8 +472,17 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
       const double L = vertex_edge_length(tri, e.a, e.b);
       bool sh = false;
       const double s = step_for_length(ctx, pa, d, 1.0, 0.5 * L, h, &sh);
-      const Vec2 p = pa + d * (sh ? s : 0.5);
-      if (const Index x = ins.try_insert(p, t, tri.hint[e.a], 0.6); x != kNone) {
+      // The metric midpoint, or when that is too close to a vertex or the boundary, the
+      // points at a third of the edge from either end.
+      Index x = ins.try_insert(pa + d * (sh ? s : 0.5), t, tri.hint[e.a], 0.6);
+      for (double f : {1.0 / 3.0, 2.0 / 3.0}) {
+        if (x != kNone || L < 2.0) break;
+        LocateHint hf = tri.hint[e.a];
+        bool shf = false;
+        const double sf = step_for_length(ctx, pa, d, 1.0, f * L, hf, &shf);
+        x = ins.try_insert(pa + d * (shf ? sf : f), t, tri.hint[e.a], 0.6);
+      }
+      if (x != kNone) {
         if (inserted) inserted->push_back(x);
         ++added;
         ++stats.fill_inserted;

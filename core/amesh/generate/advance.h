@@ -37,10 +37,10 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
                      const std::vector<Index>* seeds = nullptr);
 // Splits edges longer than ~1.45 in the metric at their metric midpoint (vertex metrics, and on
-// the first pass a quadrature of the field for edges near unit so that a fine zone between
-// vertices is found); appends the new vertices to *inserted when given.
+// the first pass, when measure_hidden, a quadrature of the field for edges near unit so that a
+// fine zone between vertices is found); appends the new vertices to *inserted when given.
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
-                       std::vector<Index>* inserted = nullptr);
+                       std::vector<Index>* inserted = nullptr, bool measure_hidden = true);
 
 // Metric length of the edge (a, b) from the vertex metrics (geometric law, paper eq. 6).
 inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
