@@ -56,7 +56,7 @@ struct AdaptCliOptions {
   bool transfer_all = false;
   // Generator options.
   std::string placement = "advancing-point";
-  bool no_align = false, no_smooth = false, quads = false;
+  bool no_align = false, smooth = false, quads = false;
   double gradation = 0.0, hmin = 0.0, hmax = 0.0, corner_angle = 0.0;
   std::uint64_t max_vertices = 0;
   // Outputs.
@@ -165,7 +165,7 @@ Expected<Built> build_job(const AdaptCliOptions& o) {
   opt->set_placement(o.placement == "advancing-front" ? v1::PLACEMENT_ADVANCING_FRONT
                                                       : v1::PLACEMENT_ADVANCING_POINT);
   opt->set_aligned(!o.no_align);
-  opt->set_smoothing(!o.no_smooth);
+  opt->set_smoothing(o.smooth);
   opt->set_quad_dominant(o.quads);
   opt->set_gradation(o.gradation);
   opt->set_hmin(o.hmin);
@@ -432,7 +432,8 @@ void register_adapt(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"advancing-point", "advancing-front"}))
       ->capture_default_str();
   sub->add_flag("--no-align", o->no_align, "place along the front normal, not the eigenvectors");
-  sub->add_flag("--no-smooth", o->no_smooth, "skip the smoothing");
+  sub->add_flag("--smooth", o->smooth,
+                "metric-aware smoothing (off by default: it costs alignment)");
   sub->add_flag("--quads", o->quads, "quad-dominant: merge right-angle triangle pairs");
   sub->add_option("--gradation", o->gradation, "metric gradation (> 1; 0 = off)");
   sub->add_option("--hmin", o->hmin, "clip metric sizes from below");

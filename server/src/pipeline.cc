@@ -104,7 +104,7 @@ AdaptOptions to_core_options(const v1::AdaptOptions& o, const Limits& limits) {
   a.placement = o.placement() == v1::PLACEMENT_ADVANCING_FRONT ? Placement::kAdvancingFront
                                                                : Placement::kAdvancingPoint;
   a.aligned = o.has_aligned() ? o.aligned() : true;
-  a.smoothing = o.has_smoothing() ? o.smoothing() : true;
+  a.smoothing = o.has_smoothing() ? o.smoothing() : AdaptOptions{}.smoothing;
   a.quad_dominant = o.quad_dominant();
   a.gradation = o.gradation();
   a.hmin = o.hmin();
