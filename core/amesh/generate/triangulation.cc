@@ -171,40 +171,17 @@ WalkResult Tri::walk(Index start, Vec2 p, int max_steps) const {
   unsigned rot = 0;
   for (int step = 0; step < max_steps; ++step) {
     const auto& tv = v[t];
-    int zeros = 0, zero_j = -1;
+    int zeros = 0;
+    int zj[3];
     bool moved = false;
-    const int off = static_cast<int>(rot++ % 3);
+    const int off = static_cast<int>(rot++ % 3);  // rotating start: no cycles on degenerate input
     for (int s = 0; s < 3; ++s) {
       const int j = (s + off) % 3;
-      if (nbr[t][j] == prev && prev != kNone) {
-        // p cannot be behind the edge we just crossed (it was in front of it); skip the test.
-        continue;
-      }
+      // p is strictly in front of the edge just crossed (it was strictly behind it from the
+      // other side), so that edge needs no test.
+      if (prev != kNone && nbr[t][j] == prev) continue;
       const int o = geometry::orient2d(xy[tv[next3(j)]], xy[tv[prev3(j)]], p);
       if (o < 0) {
-        if (nbr[t][j] == kNone || ref[t][j] >= 0) {
-          r.kind = WalkResult::kBlocked;
-          r.tri = t;
-          r.local = j;
-          return r;
-        }
-        prev = t;
-        t = nbr[t][j];
-        moved = true;
-        break;
-      }
-      if (o == 0) {
-        ++zeros;
-        zero_j = j;
-      }
-    }
-    if (moved) continue;
-    // Inside the closed triangle: recheck the skipped edge exactly to classify zeros.
-    zeros = 0;
-    int zj[3];
-    for (int j = 0; j < 3; ++j) {
-      const int o = geometry::orient2d(xy[tv[next3(j)]], xy[tv[prev3(j)]], p);
-      if (o < 0) {  // behind the edge we came through: keep walking through it
         if (nbr[t][j] == kNone || ref[t][j] >= 0) {
           r.kind = WalkResult::kBlocked;
           r.tri = t;
@@ -219,7 +196,6 @@ WalkResult Tri::walk(Index start, Vec2 p, int max_steps) const {
       if (o == 0) zj[zeros++] = j;
     }
     if (moved) continue;
-    (void)zero_j;
     r.tri = t;
     if (zeros == 0) {
       r.kind = WalkResult::kInside;
