@@ -210,10 +210,14 @@ grpc::Status MeshAdapterService::adapt_call(
   }
   struct Admitted {
     MeshAdapterService* s;
-    ~Admitted() {
+    bool held = true;
+    void release() {
+      if (!held) return;
+      held = false;
       s->admitted_.fetch_sub(1);
       if (s->opt_.metrics) s->opt_.metrics->in_flight_add(-1);
     }
+    ~Admitted() { release(); }
   } admitted{this};
   if (opt_.metrics) opt_.metrics->in_flight_add(1);
 
@@ -335,6 +339,9 @@ grpc::Status MeshAdapterService::adapt_call(
     if ((client_cancelled || now >= deadline) && !job->cancel.load()) {
       job->cancel_requested = now;
       job->cancel.store(true);
+      // The client already has its answer and may retry at once: free the slot now (the
+      // worker stops within the core's polling interval, the next job waits that long).
+      admitted.release();
     }
     if (job->cancel.load()) {
       std::lock_guard<std::mutex> lk(job->mu);

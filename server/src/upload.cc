@@ -1,6 +1,7 @@
 // UploadAssembler: wire-level checks of an Adapt upload (no geometry here).
 #include "amesh/server/upload.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -206,11 +207,13 @@ grpc::Status UploadAssembler::add_header(const v1::AdaptHeader& h) {
   if (up_.output_chunk_bytes > limits_.max_output_chunk_bytes)
     up_.output_chunk_bytes = limits_.max_output_chunk_bytes;
   up_.fields.resize(static_cast<std::size_t>(h.field_names_size()));
-  // Reserve what was announced (bounded by the byte limit above).
-  up_.xy.reserve(2 * nv);
-  up_.triangles.reserve(3 * nt);
-  up_.boundary_edges.reserve(2 * ne);
-  if (ms.has_per_vertex()) up_.metric.reserve(3 * nv);
+  // Reserve what was announced, up to 1M elements: a header alone must not pin much memory
+  // (beyond that the arrays grow as the data actually arrives).
+  constexpr std::uint64_t kReserveMax = 1u << 20;
+  up_.xy.reserve(2 * std::min(nv, kReserveMax));
+  up_.triangles.reserve(3 * std::min(nt, kReserveMax));
+  up_.boundary_edges.reserve(2 * std::min(ne, kReserveMax));
+  if (ms.has_per_vertex()) up_.metric.reserve(3 * std::min(nv, kReserveMax));
   return grpc::Status::OK;
 }
 

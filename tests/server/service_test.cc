@@ -157,6 +157,18 @@ TEST(Service, OverloadIsResourceExhaustedAtOnce) {
 
 // ---- Cancellation and deadlines -----------------------------------------------------------------
 
+// The server gave the call's admission slot back within 100 ms of `since_ns` (steady clock): the
+// client gets its CANCELLED / DEADLINE_EXCEEDED at once, the server notices within its polling
+// interval.
+::testing::AssertionResult slot_freed(TestServer& ts, std::int64_t since_ns) {
+  while (ts.server().service().in_flight() > 0) {
+    if (testing::steady_ns() - since_ns > 100'000'000)
+      return ::testing::AssertionFailure() << "the slot was still taken 100 ms later";
+    std::this_thread::sleep_for(1ms);
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Service, ClientCancelStopsMeshingWithin100ms) {
   auto probe = std::make_shared<BlockingProbe>();
   std::atomic<int> grid_calls{0};
@@ -185,6 +197,7 @@ TEST(Service, ClientCancelStopsMeshingWithin100ms) {
   const double stop_ms = static_cast<double>(probe->stopped_at_ns.load() - cancel_at.load()) / 1e6;
   EXPECT_GE(stop_ms, 0.0);
   EXPECT_LT(stop_ms, 100.0) << "the meshing stopped " << stop_ms << " ms after the cancel";
+  ASSERT_TRUE(slot_freed(ts, cancel_at.load()));
   // The single worker is free again: the next call is served.
   auto next = c.adapt(testing::square_job(), {}, in(10s));
   ASSERT_TRUE(next) << next.error().to_string();
@@ -216,6 +229,7 @@ TEST(Service, DeadlineStopsMeshingWithin100ms) {
       steady_now - std::chrono::duration_cast<std::chrono::nanoseconds>(sys_now - deadline).count();
   const double late_ms = static_cast<double>(probe->stopped_at_ns.load() - deadline_steady) / 1e6;
   EXPECT_LT(late_ms, 100.0) << "the meshing stopped " << late_ms << " ms after the deadline";
+  ASSERT_TRUE(slot_freed(ts, deadline_steady));
   auto next = c.adapt(testing::square_job(), {}, in(10s));
   ASSERT_TRUE(next) << next.error().to_string();
 }
@@ -530,8 +544,8 @@ TEST(ServiceReal, RemoteIsBitIdenticalToInProcess) {
   auto field = make_analytic_field("chi");
   ASSERT_TRUE(field);
   // The options the server derives from a default header (the vertex cap is the server's).
-  auto direct = amesh::adapt({*domain, *field},
-                             to_core_options(v1::AdaptOptions(), testing::service_options().limits));
+  auto direct = amesh::adapt(
+      {*domain, *field}, to_core_options(v1::AdaptOptions(), testing::service_options().limits));
   ASSERT_TRUE(direct) << direct.status().to_string();
   ASSERT_EQ(direct->mesh.xy.size(), remote->mesh.num_vertices());
   for (std::size_t v = 0; v < direct->mesh.xy.size(); ++v) {
@@ -635,6 +649,7 @@ TEST(ServiceReal, CancelStopsTheRealGeneratorWithin100ms) {
   const double stop_ms = static_cast<double>(returned.load() - cancel_at.load()) / 1e6;
   EXPECT_LT(stop_ms, 100.0) << "amesh::adapt returned " << stop_ms << " ms after the cancel";
   RecordProperty("cancel_stop_ms", std::to_string(stop_ms));
+  ASSERT_TRUE(slot_freed(ts, cancel_at.load()));
   auto next = c.adapt(testing::square_job("uniform", {{"h", 0.1}}), {}, in(30s));
   ASSERT_TRUE(next) << next.error().to_string();
   EXPECT_EQ(calls.load(), 2);
@@ -656,6 +671,7 @@ TEST(ServiceReal, DeadlineStopsTheRealGeneratorWithin100ms) {
       std::chrono::duration_cast<std::chrono::nanoseconds>(sys_now - deadline).count();
   const double late_ms = static_cast<double>(returned.load() - deadline_steady) / 1e6;
   EXPECT_LT(late_ms, 100.0) << "amesh::adapt returned " << late_ms << " ms after the deadline";
+  ASSERT_TRUE(slot_freed(ts, deadline_steady));
   auto next = c.adapt(testing::square_job("uniform", {{"h", 0.1}}), {}, in(30s));
   ASSERT_TRUE(next) << next.error().to_string();
 }

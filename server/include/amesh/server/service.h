@@ -7,7 +7,9 @@
 //    progress and streams the result.
 //  - Cancellation: the handler polls ServerContext::IsCancelled() every `poll` and the core's
 //    cancel predicate also checks the call's deadline, so a cancelled or expired call stops the
-//    meshing within a few ms (the core polls at least every few ms) and frees its memory.
+//    meshing within a few ms (the core polls at least every few ms) and frees its memory. Its
+//    admission slot is given back as soon as the cancellation is seen (the client may retry at
+//    once; its job then waits the few ms the cancelled one needs to stop).
 //  - Auth: with `auth_token` set, every call needs "authorization: Bearer <token>"
 //    (UNAUTHENTICATED otherwise; the health service stays open for probes).
 //  - Draining: after begin_drain() new Adapt calls get UNAVAILABLE; running ones finish.
