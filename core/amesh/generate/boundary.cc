@@ -39,11 +39,13 @@ struct Piece {
   double len;
 };
 
-void measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piece_len,
-                     std::vector<Piece>& out) {
+// Returns false when more than `budget` pieces would be needed (a metric no mesh can meet).
+bool measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piece_len,
+                     std::vector<Piece>& out, std::size_t budget) {
   const double L = norm(b - a);
-  const int m = std::max(1, static_cast<int>(std::ceil(L / piece_len)));
-  // 2-point Gauss-Legendre on each piece; split while the piece is longer than 0.25.
+  const int m = std::max(1, static_cast<int>(std::min(1e6, std::ceil(L / piece_len))));
+  // 2-point Gauss-Legendre on each piece; a piece longer than 0.25 in the metric is split into
+  // as many pieces as its length asks for (at most 64 at a time, 8 levels deep).
   constexpr double g0 = 0.5 - 0.28867513459481287, g1 = 0.5 + 0.28867513459481287;
   struct Item {
     Vec2 a, b;
@@ -55,19 +57,23 @@ void measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piec
                      a + (b - a) * (static_cast<double>(i + 1) / m), 0});
   }
   while (!stack.empty()) {
+    if (out.size() + stack.size() > budget) return false;
     Item it = stack.back();
     stack.pop_back();
     const Vec2 e = it.b - it.a;
     const double l = 0.5 * (ctx.metric(it.a + e * g0, hint).length(e) +
                             ctx.metric(it.a + e * g1, hint).length(e));
-    if (l > 0.25 && it.depth < 40) {
-      const Vec2 mid = (it.a + it.b) * 0.5;
-      stack.push_back({mid, it.b, it.depth + 1});
-      stack.push_back({it.a, mid, it.depth + 1});
+    if (l > 0.25 && it.depth < 8 && std::isfinite(l)) {
+      const int k = static_cast<int>(std::clamp(std::ceil(l / 0.2), 2.0, 64.0));
+      for (int i = k - 1; i >= 0; --i) {
+        stack.push_back({it.a + e * (static_cast<double>(i) / k),
+                         it.a + e * (static_cast<double>(i + 1) / k), it.depth + 1});
+      }
       continue;
     }
     out.push_back({it.a, it.b, l});
   }
+  return true;
 }
 
 }  // namespace
@@ -144,7 +150,15 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
       cu.ref = l.ref[s];
       for (std::size_t k = s; k < e; ++k) {
         pieces.clear();
-        measure_segment(l.p[k % n], l.p[(k + 1) % n], ctx, hint, piece_len, pieces);
+        // Each piece is at most 1/4 in the metric: 8 pieces per boundary point at most when the
+        // mesh fits in max_vertices.
+        const std::size_t budget = static_cast<std::size_t>(
+            std::min<std::int64_t>(8 * ctx.options().max_vertices + (1 << 20), 1LL << 31));
+        if (!measure_segment(l.p[k % n], l.p[(k + 1) % n], ctx, hint, piece_len, pieces, budget)) {
+          return resource_exhausted("the boundary alone would need more than max_vertices = " +
+                                    std::to_string(ctx.options().max_vertices) +
+                                    " points in this metric");
+        }
         cu.pieces.insert(cu.pieces.end(), pieces.begin(), pieces.end());
       }
       for (const Piece& pc : cu.pieces) cu.len += pc.len;
