@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "amesh/generate/advance.h"
 #include "amesh/geometry/predicates.h"
 
 namespace amesh::gen {
@@ -30,9 +31,7 @@ void merge_quads(const Tri& tri, Mesh& mesh, double max_deviation_deg) {
     int jl = -1;
     double best = -1;
     for (int j = 0; j < 3; ++j) {
-      const double l =
-          edge_length_geometric(tri.xy[tri.v[t][prev3(j)]] - tri.xy[tri.v[t][next3(j)]],
-                                tri.met[tri.v[t][next3(j)]], tri.met[tri.v[t][prev3(j)]]);
+      const double l = vertex_edge_length(tri, tri.v[t][next3(j)], tri.v[t][prev3(j)]);
       if (l > best) {
         best = l;
         jl = j;
@@ -46,9 +45,7 @@ void merge_quads(const Tri& tri, Mesh& mesh, double max_deviation_deg) {
     const double lu = best;
     for (int j = 0; j < 3; ++j) {
       if (j == ku) continue;
-      const double l =
-          edge_length_geometric(tri.xy[tri.v[u][prev3(j)]] - tri.xy[tri.v[u][next3(j)]],
-                                tri.met[tri.v[u][next3(j)]], tri.met[tri.v[u][prev3(j)]]);
+      const double l = vertex_edge_length(tri, tri.v[u][next3(j)], tri.v[u][prev3(j)]);
       if (l > lu * (1 + 1e-12)) longest = false;
     }
     if (!longest) continue;

@@ -10,8 +10,7 @@ namespace amesh::gen {
 namespace {
 
 // Metric quality of (a, b, c) with the log-mean metric of its vertices (1 = equilateral).
-double quality(const Tri& tri, Index a, Index b, Index c, Vec2 pa, const Metric2& ma) {
-  (void)ma;
+double quality(const Tri& tri, Index a, Index b, Index c, Vec2 pa) {
   const Vec2 pb = tri.xy[b], pc = tri.xy[c];
   const Metric2 m = Metric2::exp((tri.lm[a] + tri.lm[b] + tri.lm[c]) * (1.0 / 3.0));
   const double area = 0.5 * cross(pb - pa, pc - pa) * m.sqrt_det();
@@ -44,7 +43,7 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
           target += tri.xy[y] + e * (1.0 / l);
           wsum += 1.0;
         }
-        qmin_old = std::min(qmin_old, quality(tri, x, y, z, tri.xy[x], tri.met[x]));
+        qmin_old = std::min(qmin_old, quality(tri, x, y, z, tri.xy[x]));
       }
       if (wsum == 0) continue;
       const Vec2 old = tri.xy[x];
@@ -71,7 +70,7 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
       for (Index t : ring) {
         const int i = tri.vertex_index(t, x);
         const Index y = tri.v[t][next3(i)], z = tri.v[t][prev3(i)];
-        qmin_new = std::min(qmin_new, quality(tri, x, y, z, p, mp));
+        qmin_new = std::min(qmin_new, quality(tri, x, y, z, p));
       }
       if (qmin_new < qmin_old) {
         tri.xy[x] = old;
