@@ -1,0 +1,1 @@
+# Deployment tests: replicas behind one round-robin client, container and manifest checks.
