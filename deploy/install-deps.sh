@@ -5,7 +5,10 @@
 #   deploy/install-deps.sh            build + test + runtime dependencies
 #   deploy/install-deps.sh --bench    also the optional comparison tools (freefem++ for ffbamg)
 #   deploy/install-deps.sh --runtime  only the shared libraries amesh-server needs at run time
+#   deploy/install-deps.sh --image    only what compiling amesh-server and the CLI needs
+#                                     (the build stage of deploy/Dockerfile: no tests, no Python)
 #
+# The container test (deploy/test-container.sh) installs a Docker engine itself; it is not here.
 # Waits for the dpkg lock instead of failing when another apt is running.
 set -euo pipefail
 
@@ -14,7 +17,8 @@ for arg in "$@"; do
   case "$arg" in
     --bench) mode=bench ;;
     --runtime) mode=runtime ;;
-    -h | --help) sed -n '2,9p' "$0"; exit 0 ;;
+    --image) mode=image ;;
+    -h | --help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "install-deps.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -29,6 +33,14 @@ build_pkgs=(
   libcgal-dev libgmp-dev libmpfr-dev
   python3 python3-numpy python3-grpcio python3-protobuf python3-matplotlib
   openssl
+  yamllint
+)
+# The compile-only subset (amesh-server and the amesh CLI, -DAMESH_BUILD_TESTS=OFF).
+image_pkgs=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
+  libgrpc++-dev libgrpc-dev protobuf-compiler protobuf-compiler-grpc libprotobuf-dev
+  prometheus-cpp-dev libcgal-dev libgmp-dev libmpfr-dev
 )
 runtime_pkgs=(
   libgrpc++1.51 libprotobuf32 libspdlog1.10 libfmt9
@@ -39,6 +51,7 @@ bench_pkgs=(freefem++)
 case "$mode" in
   build) pkgs=("${build_pkgs[@]}") ;;
   runtime) pkgs=("${runtime_pkgs[@]}") ;;
+  image) pkgs=("${image_pkgs[@]}") ;;
   bench) pkgs=("${build_pkgs[@]}" "${bench_pkgs[@]}") ;;
 esac
 

@@ -1,0 +1,13 @@
+# Voluntary disruptions (node drains, upgrades) take at most one replica at a time.
+apiVersion: policy/v1
+kind: PodDisruptionBudget
+metadata:
+  name: amesh
+  labels:
+    app.kubernetes.io/name: amesh
+spec:
+  maxUnavailable: 1
+  selector:
+    matchLabels:
+      app.kubernetes.io/name: amesh
+      app.kubernetes.io/component: server
