@@ -461,7 +461,8 @@ GrowthRow min_of(const std::vector<GrowthRow>& runs) {
   return best;
 }
 
-GrowthRow bamg_growth(const std::string& name, double div, const Settings& set) {
+GrowthRow bamg_growth(const std::string& name, double div, const Settings& set,
+                      long long expected_nv) {
   GrowthRow g;
   g.tool = "bamg";
   g.source = "bg";
@@ -473,11 +474,19 @@ GrowthRow bamg_growth(const std::string& name, double div, const Settings& set) 
   }
   char d[32];
   std::snprintf(d, sizeof d, "%g", div);
-  bench::BamgOptions bo{set.bamg_exe, set.work_dir + "/growth_bamg_" + name + "_x" + d, 8000000,
+  bench::BamgOptions bo{set.bamg_exe, set.work_dir + "/growth_bamg_" + name + "_x" + d, 500000,
                         0.0};
   if (Status s = bench::write_bamg_input(unit_square_grid(200), **exact, bo); !s.ok()) {
     g.error = s.to_string();
     return g;
+  }
+  // -nbv sizes BAMG's arrays up front (time and memory): start at 500k (or 3x the vertices
+  // amesh made at this level), x4 until it fits.
+  bo.nbv = std::max(500000L, static_cast<long>(3 * expected_nv));
+  for (;;) {
+    auto r = bench::run_bamg(bo);
+    if (r || bo.nbv >= 32000000) break;
+    bo.nbv *= 4;
   }
   const int reps = std::max(1, set.bamg_repeat < 0 ? set.repeat : set.bamg_repeat);
   g.wall = g.cpu = std::numeric_limits<double>::infinity();
@@ -495,8 +504,8 @@ GrowthRow bamg_growth(const std::string& name, double div, const Settings& set) 
     g.peak_kb = std::max(g.peak_kb, r->peak_kb);
   }
   char b[128];
-  std::snprintf(b, sizeof b, "BAMG's meshing cpu %.0f (the rest: its file I/O)",
-                std::isfinite(mesh_cpu) ? 1e3 * mesh_cpu : -1.0);
+  std::snprintf(b, sizeof b, "BAMG's meshing cpu %.0f (the rest: its file I/O), -nbv %ld",
+                std::isfinite(mesh_cpu) ? 1e3 * mesh_cpu : -1.0, bo.nbv);
   g.stages = b;
   g.ok = true;
   return g;
@@ -565,7 +574,10 @@ int run_growth(const std::string& name, const std::vector<double>& divs, const s
       series["amesh " + std::string(src)].push_back(g);
     }
     if (!set.bamg_exe.empty()) {
-      const GrowthRow g = bamg_growth(name, d, set);
+      long long expected = 0;
+      for (const auto& [label, rows] : series)
+        if (!rows.empty() && rows.back().div == d) expected = std::max(expected, rows.back().nv);
+      const GrowthRow g = bamg_growth(name, d, set, expected);
       if (!g.ok) ++bad;
       print_growth_row(name, g);
       series["bamg bg"].push_back(g);

@@ -124,6 +124,10 @@ Expected<BamgRun> run_bamg(const BamgOptions& options) {
       r.mesh_cpu = std::strtod(text.c_str() + colon + 1, nullptr);
   }
   AMESH_ASSIGN_OR_RETURN(r.mesh, io::read_mesh(out));
+  // BAMG stops quietly at -nbv vertices (exit 0, a coarser mesh): not a result.
+  if (r.mesh.num_vertices() >= options.nbv - 1)
+    return resource_exhausted("ffbamg reached -nbv " + std::to_string(options.nbv) +
+                              " vertices (its output is truncated)");
   return r;
 }
 

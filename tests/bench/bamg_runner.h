@@ -46,6 +46,7 @@ struct BamgRun {
 Status write_bamg_input(const Mesh& background, const MetricField& field,
                         const BamgOptions& options);
 // Runs ffbamg once on the files write_bamg_input() wrote; the output is read back.
+// RESOURCE_EXHAUSTED when BAMG reached -nbv (it then stops quietly with a truncated mesh).
 Expected<BamgRun> run_bamg(const BamgOptions& options);
 // Both, one round: a BAMG mesh for `field` generated from `background`.
 Expected<BamgRun> bamg_generate(const Mesh& background, const MetricField& field,
