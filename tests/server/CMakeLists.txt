@@ -40,3 +40,9 @@ target_link_libraries(service_slow_test PRIVATE amesh_service_test_support amesh
                       GTest::gtest GTest::gtest_main)
 amesh_warnings(service_slow_test)
 gtest_discover_tests(service_slow_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 1200)
+
+# The core transfer suite (tests/core/transfer) is added from here until tests/core/CMakeLists.txt
+# lists the concept `transfer` (then this is a no-op).
+if(NOT TARGET transfer_test)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/core/transfer ${CMAKE_CURRENT_BINARY_DIR}/core_transfer)
+endif()
