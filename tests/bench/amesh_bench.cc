@@ -376,10 +376,12 @@ struct GrowthRow {
 };
 
 // One amesh generation in a forked child: vertices, wall, thread CPU, peak RSS, RSS before.
-GrowthRow amesh_growth_once(const std::string& name, const std::string& source, double div) {
+// save_path: the child also writes its mesh there (after the measurement).
+GrowthRow amesh_growth_once(const std::string& name, const std::string& source, double div,
+                            const std::string& save_path) {
   GrowthRow g;
   g.tool = "amesh";
-  g.source = source;
+  g.source = source == "bg" ? "bg200" : source;
   g.div = div;
   int fd[2];
   if (pipe(fd) != 0) {
@@ -411,6 +413,8 @@ GrowthRow amesh_growth_once(const std::string& name, const std::string& source, 
         std::snprintf(buf, sizeof buf, "O %lld %.6f %.6f %ld %ld ",
                       static_cast<long long>(res->mesh.num_vertices()), w, c, ru.ru_maxrss, base);
         msg = buf + ms_stages(res->timings);
+        if (!save_path.empty())
+          if (Status s = io::write_mesh(res->mesh, save_path); !s.ok()) msg = "E " + s.to_string();
       }
     }
     msg += "\n";
@@ -461,11 +465,13 @@ GrowthRow min_of(const std::vector<GrowthRow>& runs) {
   return best;
 }
 
+// BAMG, one round, from `background` (the 200x200 grid when null) with the exact metric at its
+// vertices.
 GrowthRow bamg_growth(const std::string& name, double div, const Settings& set,
-                      long long expected_nv) {
+                      long long expected_nv, const Mesh* background) {
   GrowthRow g;
   g.tool = "bamg";
-  g.source = "bg";
+  g.source = background == nullptr ? "bg200" : "bg=amesh mesh";
   g.div = div;
   auto exact = make_analytic_field(name, params_for(div));
   if (!exact) {
@@ -474,9 +480,13 @@ GrowthRow bamg_growth(const std::string& name, double div, const Settings& set,
   }
   char d[32];
   std::snprintf(d, sizeof d, "%g", div);
-  bench::BamgOptions bo{set.bamg_exe, set.work_dir + "/growth_bamg_" + name + "_x" + d, 500000,
-                        0.0};
-  if (Status s = bench::write_bamg_input(unit_square_grid(200), **exact, bo); !s.ok()) {
+  bench::BamgOptions bo{set.bamg_exe,
+                        set.work_dir + "/growth_bamg_" + name + "_x" + d +
+                            (background == nullptr ? "_grid" : "_amesh"),
+                        500000, 0.0};
+  if (Status s = bench::write_bamg_input(
+          background == nullptr ? unit_square_grid(200) : *background, **exact, bo);
+      !s.ok()) {
     g.error = s.to_string();
     return g;
   }
@@ -549,7 +559,7 @@ void print_growth_ratio(const std::string& label, const std::vector<GrowthRow>& 
 }
 
 int run_growth(const std::string& name, const std::vector<double>& divs, const std::string& sources,
-               const Settings& set) {
+               const std::string& bamg_bg, const Settings& set) {
   std::printf(
       "| run | tool | vertices | s wall (min of %d) | s cpu | vertices/s (wall) | us/vertex "
       "(wall) | us/vertex (cpu) | peak MiB | MiB before | stages (ms wall) |\n"
@@ -564,8 +574,11 @@ int run_growth(const std::string& name, const std::vector<double>& divs, const s
     for (const std::string src : {"exact", "bg"}) {
       if (sources != "both" && sources != src) continue;
       std::vector<GrowthRow> runs;
+      // The exact-metric amesh mesh is kept as a background for BAMG ("amesh" rows).
+      const bool keep = !set.bamg_exe.empty() && std::string(src) == "exact" && bamg_bg != "grid";
       for (int i = 0; i < std::max(1, set.repeat); ++i) {
-        runs.push_back(amesh_growth_once(name, src, d));
+        runs.push_back(amesh_growth_once(
+            name, src, d, keep && i == 0 ? set.work_dir + "/growth_amesh.mesh" : ""));
         if (!runs.back().ok) break;
       }
       const GrowthRow g = min_of(runs);
@@ -577,17 +590,37 @@ int run_growth(const std::string& name, const std::vector<double>& divs, const s
       long long expected = 0;
       for (const auto& [label, rows] : series)
         if (!rows.empty() && rows.back().div == d) expected = std::max(expected, rows.back().nv);
-      const GrowthRow g = bamg_growth(name, d, set, expected);
-      if (!g.ok) ++bad;
-      print_growth_row(name, g);
-      series["bamg bg"].push_back(g);
+      if (bamg_bg != "amesh") {
+        const GrowthRow g = bamg_growth(name, d, set, expected, nullptr);
+        if (!g.ok) ++bad;
+        print_growth_row(name, g);
+        series["bamg bg200"].push_back(g);
+      }
+      if (bamg_bg != "grid" && sources != "bg") {
+        auto bg = io::read_mesh(set.work_dir + "/growth_amesh.mesh");
+        GrowthRow g;
+        if (bg) {
+          g = bamg_growth(name, d, set, expected, &*bg);
+        } else {
+          g.tool = "bamg";
+          g.div = d;
+          g.error = bg.status().to_string();
+        }
+        if (!g.ok) ++bad;
+        print_growth_row(name, g);
+        series["bamg bg=amesh mesh"].push_back(g);
+      }
     }
   }
   std::printf("\n");
   for (const auto& [label, rows] : series) print_growth_ratio(label, rows);
   std::printf(
       "peak MiB: ru_maxrss of the child that ran the generation (amesh; \"MiB before\" = its RSS "
-      "before adapt) or of the ffbamg process.\n");
+      "before adapt) or of the ffbamg process (which sizes its arrays by -nbv).\n"
+      "Metric: exact = analytic; bg200 = the 200x200 background grid (amesh: log-Euclidean "
+      "interpolation; BAMG: its own, on that grid); bg=amesh mesh: BAMG from amesh's exact-metric "
+      "mesh of the same level with the exact metric at its vertices (a background that resolves "
+      "the metric).\n");
   return bad;
 }
 
@@ -597,7 +630,7 @@ int main(int argc, char** argv) {
   CLI::App app{"amesh benchmark: the paper's cases (and BAMG), one table"};
   std::vector<std::string> cases{"diag", "chi", "circle", "cross"};
   std::string source = "all", placement = "all", bamg = "auto", growth_source = "both";
-  std::string growth_case = "chi";
+  std::string growth_case = "chi", growth_bamg = "both";
   int aligned = -1, quads = -1;
   bool growth = false;
   std::vector<double> growth_divs{4, 16, 64, 256};
@@ -619,6 +652,8 @@ int main(int argc, char** argv) {
   app.add_option("--growth-divs", growth_divs, "eps divisors for the growth table (eps/1 always)");
   app.add_option("--growth-case", growth_case, "case of the growth table");
   app.add_option("--growth-source", growth_source, "amesh growth rows: exact | bg | both");
+  app.add_option("--growth-bamg", growth_bamg,
+                 "BAMG growth rows from: grid (200x200) | amesh (amesh's exact mesh) | both");
   CLI11_PARSE(app, argc, argv);
   if (!set.out_dir.empty()) std::filesystem::create_directories(set.out_dir);
   if (bamg == "auto")
@@ -640,7 +675,7 @@ int main(int argc, char** argv) {
 
   int bad = 0;
   if (growth) {
-    bad = run_growth(growth_case, growth_divs, growth_source, set);
+    bad = run_growth(growth_case, growth_divs, growth_source, growth_bamg, set);
   } else {
     print_header(set.repeat);
     std::vector<Row> all;
