@@ -106,9 +106,10 @@ struct Row {
   bool has_quads = false;
   bool has_sym = false;
   bench::SymmetryFigures sym[3];
-  double wall = 0, cpu = 0;  // min over the repeats, seconds
-  double proc_cpu = 0;       // process CPU of the fastest run (== cpu when single-threaded)
-  std::string stages;        // text
+  double wall = 0, cpu = 0;   // min over the repeats, seconds
+  double proc_cpu = 0;        // process CPU of the fastest run (== cpu when single-threaded)
+  std::string stages;         // text
+  double bamg_mesh_cpu = -1;  // BAMG rows: BAMG's own meshing CPU seconds (no I/O)
 };
 
 std::map<std::string, double> params_for(double eps_div) {
@@ -268,6 +269,7 @@ Row run_bamg_case(const std::string& name, const std::string& source, double rat
           rounds, rounds > 1 ? "s" : "", 1e3 * total,
           std::isfinite(mesh_cpu) ? 1e3 * mesh_cpu : -1.0, static_cast<double>(peak) / 1024.0);
       row.stages = b;
+      if (std::isfinite(mesh_cpu)) row.bamg_mesh_cpu = mesh_cpu;
     }
   }
   row.proc_cpu = row.cpu;
@@ -360,6 +362,41 @@ void print_symmetry(const std::vector<Row>& rows) {
     }
     std::printf(" |\n");
   }
+}
+
+// The issue's Done-when figures that the case table shows, in one place.
+void print_targets(const std::vector<Row>& rows) {
+  auto find = [&](const std::string& t) -> const Row* {
+    for (const Row& w : rows)
+      if (w.ok && w.tag == t) return &w;
+    return nullptr;
+  };
+  std::printf("\nTargets (issue 3):\n");
+  for (const char* t : {"chi_exact_ap_aligned_quads", "chi_bg_ap_aligned_quads"})
+    if (const Row* w = find(t); w != nullptr && w->has_quads)
+      std::printf(
+          "  %s: %.1f%% of the area in quads (target >= 70), %lld of %lld quads "
+          "non-convex (target 0), largest quad corner %.1f deg\n",
+          t, w->qf.pct_area_quads, static_cast<long long>(w->qf.non_convex),
+          static_cast<long long>(w->qf.quads), w->qf.max_corner_deg);
+  for (const char* t : {"cross_exact_ap_aligned", "cross_exact_ap_aligned_quads"})
+    if (const Row* w = find(t); w != nullptr && w->has_sym && w->sym[0].computed)
+      std::printf(
+          "  %s symmetry: x = 0.5: %.1f%% of vertex mirrors within 0.05 (max %.3g), "
+          "%.1f%% of elements mirrored; y = 0.5: %.1f%% (max %.3g), %.1f%% (target: "
+          "symmetric)\n",
+          t, w->sym[0].pct_within, w->sym[0].max_dist, w->sym[0].pct_elements, w->sym[1].pct_within,
+          w->sym[1].max_dist, w->sym[1].pct_elements);
+  for (const char* t : {"chi_exact_ap_aligned", "chi_bg_ap_aligned"})
+    if (const Row* w = find(t); w != nullptr)
+      std::printf("  %s: %.1f ms cpu, %.1f ms wall, one thread (target <= 50 ms)\n", t,
+                  1e3 * w->cpu, 1e3 * w->wall);
+  for (const char* t : {"chi_exact_bamg", "chi_bg_bamg"})
+    if (const Row* w = find(t); w != nullptr)
+      std::printf(
+          "  %s: %.1f ms cpu of the process, %.1f ms BAMG's own meshing cpu, %.1f ms "
+          "wall (the issue quotes 120 ms)\n",
+          t, 1e3 * w->cpu, 1e3 * w->bamg_mesh_cpu, 1e3 * w->wall);
 }
 
 // ---- growth ------------------------------------------------------------------------------
@@ -492,17 +529,18 @@ GrowthRow bamg_growth(const std::string& name, double div, const Settings& set,
   }
   // -nbv sizes BAMG's arrays up front (time and memory): start at 500k (or 3x the vertices
   // amesh made at this level), x4 until it fits.
+  // The first run that fits counts as the first repeat.
   bo.nbv = std::max(500000L, static_cast<long>(3 * expected_nv));
-  for (;;) {
-    auto r = bench::run_bamg(bo);
-    if (r || bo.nbv >= 32000000) break;
+  auto first = bench::run_bamg(bo);
+  while (!first && first.status().code() == StatusCode::kResourceExhausted && bo.nbv < 32000000) {
     bo.nbv *= 4;
+    first = bench::run_bamg(bo);
   }
   const int reps = std::max(1, set.bamg_repeat < 0 ? set.repeat : set.bamg_repeat);
   g.wall = g.cpu = std::numeric_limits<double>::infinity();
   double mesh_cpu = std::numeric_limits<double>::infinity();
   for (int i = 0; i < reps; ++i) {
-    auto r = bench::run_bamg(bo);
+    auto r = i == 0 ? std::move(first) : bench::run_bamg(bo);
     if (!r) {
       g.error = r.status().to_string();
       return g;
@@ -614,6 +652,16 @@ int run_growth(const std::string& name, const std::vector<double>& divs, const s
   }
   std::printf("\n");
   for (const auto& [label, rows] : series) print_growth_ratio(label, rows);
+  if (auto it = series.find("amesh exact"); it != series.end()) {
+    const GrowthRow* large = nullptr;
+    for (const GrowthRow& g : it->second)
+      if (g.ok && (large == nullptr || g.nv > large->nv)) large = &g;
+    if (large != nullptr)
+      std::printf(
+          "Target (issue 3): ~1M vertices in <= 5 s single thread: %lld vertices in %.2f s "
+          "cpu (%.2f s wall); time per vertex 20k -> 1M grows <= 1.5x (line above)\n",
+          large->nv, large->cpu, large->wall);
+  }
   std::printf(
       "peak MiB: ru_maxrss of the child that ran the generation (amesh; \"MiB before\" = its RSS "
       "before adapt) or of the ffbamg process (which sizes its arrays by -nbv).\n"
@@ -715,6 +763,7 @@ int main(int argc, char** argv) {
       }
     }
     print_symmetry(all);
+    print_targets(all);
     std::printf(
         "\namesh: process CPU / thread CPU of adapt <= %.2f (1.00 = one thread). BAMG times: the "
         "ffbamg process (wall incl. its file I/O; cpu = user + system).\n",
