@@ -281,7 +281,8 @@ Row run_bamg_case(const std::string& name, const std::string& source, double rat
 void print_header(int repeat) {
   std::printf(
       "| run | vertices | %%>120 | %%>150 | %%>160 | %%[70,100] | mean l_M | %%l_M unit | max "
-      "l_M | mean Q | %%aligned<=10 | L_inf | L2 | L2xN | %%area quads | non-convex quads | ms "
+      "l_M | mean Q | %%aligned<=10 | L_inf | L2 | L2xN | %%area quads | quads: non-convex / "
+      "corner>170 / all | ms "
       "(wall, min of %d) | ms cpu | stages (ms wall) |\n",
       repeat);
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -303,8 +304,8 @@ void print_row(const Row& w) {
   char qa[32] = "-", qn[64] = "-";
   if (w.has_quads) {
     std::snprintf(qa, sizeof qa, "%.1f", w.qf.pct_area_quads);
-    std::snprintf(qn, sizeof qn, "%lld of %lld", static_cast<long long>(w.qf.non_convex),
-                  static_cast<long long>(w.qf.quads));
+    std::snprintf(qn, sizeof qn, "%lld / %lld / %lld", static_cast<long long>(w.qf.non_convex),
+                  static_cast<long long>(w.qf.corner_gt_170), static_cast<long long>(w.qf.quads));
   }
   std::printf(
       "| %s | %lld | %.2f | %.2f | %.2f | %.1f | %.3f | %.1f | %.2f | %.3f | %.1f | %s | %s | %s "
@@ -376,9 +377,10 @@ void print_targets(const std::vector<Row>& rows) {
     if (const Row* w = find(t); w != nullptr && w->has_quads)
       std::printf(
           "  %s: %.1f%% of the area in quads (target >= 70), %lld of %lld quads "
-          "non-convex (target 0), largest quad corner %.1f deg\n",
+          "non-convex (target 0), %lld with a corner > 170 deg, largest corner %.1f deg\n",
           t, w->qf.pct_area_quads, static_cast<long long>(w->qf.non_convex),
-          static_cast<long long>(w->qf.quads), w->qf.max_corner_deg);
+          static_cast<long long>(w->qf.quads), static_cast<long long>(w->qf.corner_gt_170),
+          w->qf.max_corner_deg);
   for (const char* t : {"cross_exact_ap_aligned", "cross_exact_ap_aligned_quads"})
     if (const Row* w = find(t); w != nullptr && w->has_sym && w->sym[0].computed)
       std::printf(
@@ -727,7 +729,7 @@ int main(int argc, char** argv) {
   } else {
     print_header(set.repeat);
     std::vector<Row> all;
-    double max_proc_ratio = 0;
+    double sum_proc = 0, sum_thread = 0;
     for (const std::string& c : cases) {
       print_paper(c);
       const bool hess = c == "diag" || c == "chi";
@@ -747,8 +749,10 @@ int main(int argc, char** argv) {
               Row row = run_amesh(r, set);
               print_row(row);
               if (!row.ok || !row.rep.validity.ok) ++bad;
-              if (row.ok && row.cpu > 0)
-                max_proc_ratio = std::max(max_proc_ratio, row.proc_cpu / row.cpu);
+              if (row.ok) {
+                sum_proc += row.proc_cpu;
+                sum_thread += row.cpu;
+              }
               all.push_back(std::move(row));
             }
           }
@@ -765,9 +769,10 @@ int main(int argc, char** argv) {
     print_symmetry(all);
     print_targets(all);
     std::printf(
-        "\namesh: process CPU / thread CPU of adapt <= %.2f (1.00 = one thread). BAMG times: the "
-        "ffbamg process (wall incl. its file I/O; cpu = user + system).\n",
-        max_proc_ratio);
+        "\namesh: process CPU / thread CPU of adapt, all runs: %.3f (1 = one thread). ms cpu = "
+        "thread CPU time, the honest figure on a shared machine. BAMG times: the ffbamg process "
+        "(wall incl. its file I/O; cpu = user + system).\n",
+        sum_thread > 0 ? sum_proc / sum_thread : 0.0);
   }
   if (own_work) {
     std::error_code ec;

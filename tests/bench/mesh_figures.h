@@ -2,7 +2,7 @@
 //
 // Figures the benchmark prints beside the QualityReport:
 //   quad_figures: share of the area in quads, non-convex quads (a corner with cross product
-//     <= 0, i.e. a reflex or flat corner), largest quad corner angle;
+//     <= 0, i.e. a reflex or flat corner), quads with a corner above 170 deg, largest corner;
 //   mirror_symmetry: how symmetric a mesh is about x = c (or y = c, or both): for each vertex p,
 //     the metric distance from its mirror image p' to the nearest vertex, sqrt(d^T M(p') d);
 //     the max and the % of vertices whose mirror is within `tol` metric units; and the % of
@@ -27,8 +27,9 @@ namespace amesh::bench {
 
 struct QuadFigures {
   std::int64_t quads = 0, non_convex = 0;
-  double pct_area_quads = 0;  // 100 * quad area / (triangle + quad area)
-  double max_corner_deg = 0;  // largest interior corner angle of any quad
+  std::int64_t corner_gt_170 = 0;  // quads with a corner above 170 deg (near-triangles)
+  double pct_area_quads = 0;       // 100 * quad area / (triangle + quad area)
+  double max_corner_deg = 0;       // largest interior corner angle of any quad
 };
 
 inline QuadFigures quad_figures(const Mesh& m) {
@@ -45,6 +46,7 @@ inline QuadFigures quad_figures(const Mesh& m) {
     ++r.quads;
     double a = 0;
     bool convex = true;
+    double worst = 0;
     for (int j = 0; j < 4; ++j) {
       const Vec2 p = m.xy[q[j]], prev = m.xy[q[(j + 3) % 4]], next = m.xy[q[(j + 1) % 4]];
       a += 0.5 * cross(p, next);
@@ -53,8 +55,10 @@ inline QuadFigures quad_figures(const Mesh& m) {
       const double c = cross(u, v), d = u.x * v.x + u.y * v.y;
       double deg = std::atan2(std::abs(c), d) * 180.0 / M_PI;
       if (c < 0) deg = 360.0 - deg;  // reflex corner of a counter-clockwise quad
-      r.max_corner_deg = std::max(r.max_corner_deg, deg);
+      worst = std::max(worst, deg);
     }
+    r.max_corner_deg = std::max(r.max_corner_deg, worst);
+    if (worst > 170.0) ++r.corner_gt_170;
     quad_area += std::abs(a);
     if (!convex) ++r.non_convex;
   }
