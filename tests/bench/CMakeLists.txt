@@ -7,7 +7,8 @@ amesh_warnings(amesh_bench)
 # bench_smoke (label "bench", opt-in: runs with AMESH_BENCH_TESTS=1, else skipped) keeps the
 # bench from rotting: one small case table (diag from the background, AP aligned, triangles and
 # quads, BAMG when ffbamg is installed, files written) and a two-level diag growth table (BAMG
-# from amesh's mesh): a few seconds (~6 s with BAMG on a busy 2-core machine). The bench exits 1 when a run fails or gives an invalid mesh.
+# from amesh's mesh): a few seconds (~6 s with BAMG on a busy 2-core machine). The bench
+# exits 1 when a run fails or gives an invalid mesh.
 #   AMESH_BENCH_TESTS=1 ctest --test-dir build/dev -L bench
 add_test(NAME bench_smoke
          COMMAND sh -c "test \"$AMESH_BENCH_TESTS\" = 1 || { echo 'bench_smoke: set AMESH_BENCH_TESTS=1 to run'; exit 77; }; \"$0\" --case diag --source bg --placement ap --aligned 1 --bamg-ratio 0 --out \"$1\" && \"$0\" --growth --growth-case diag --growth-divs 2 --growth-source exact --growth-bamg amesh"
