@@ -49,6 +49,21 @@ Error data_loss(const std::string& what) {
 
 }  // namespace
 
+void set_transfer(Job& job, const std::vector<std::string>& names, v1::TransferMode mode) {
+  job.header.clear_transfer_fields();
+  for (const std::string& n : names) job.header.add_transfer_fields(n);
+  job.header.set_transfer_mode(mode);
+}
+
+void set_metric_from_fields(Job& job, const std::vector<v1::FieldMetric>& fields, double gradation,
+                            double complexity) {
+  v1::FieldsMetric* fs = job.header.mutable_metric()->mutable_from_fields();
+  fs->Clear();
+  for (const v1::FieldMetric& f : fields) *fs->add_fields() = f;
+  fs->set_gradation(gradation);
+  fs->set_complexity(complexity);
+}
+
 bool for_each_request(const Job& job, const std::function<bool(const v1::AdaptRequest&)>& sink) {
   const MeshData& m = job.mesh;
   v1::AdaptRequest req;

@@ -14,8 +14,10 @@
 #include "amesh/mesh/mesh.h"
 #include "amesh/metric/analytic_field.h"
 #include "amesh/metric/background_field.h"
+#include "amesh/metric/gradation.h"
 #include "amesh/metric/hessian.h"
 #include "amesh/server/grpc_status.h"
+#include "amesh/transfer/transfer.h"
 
 namespace amesh::server {
 namespace {
@@ -66,34 +68,105 @@ Mesh triangles_only(const Mesh& m) {
   return b;
 }
 
-// P1 interpolation of `values` (on bg's vertices) at every vertex of `mesh`; points outside the
-// background take the value at the nearest boundary point.
-grpc::Status transfer_field(const Mesh& bg, const std::vector<double>& values, const Mesh& mesh,
-                            const CancelFn& cancel, std::vector<double>* out) {
-  out->resize(static_cast<std::size_t>(mesh.num_vertices()));
-  Index hint = kNone;
-  for (Index v = 0; v < mesh.num_vertices(); ++v) {
-    if ((v & 4095) == 0 && cancel && cancel())
-      return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled during field transfer");
-    Location loc = locate(bg, mesh.xy[static_cast<std::size_t>(v)], hint);
-    if (!loc.inside() && loc.nearest_triangle != kNone) {
-      Location on = locate(bg, loc.nearest_point, loc.nearest_triangle);
-      if (on.inside()) {
-        loc = on;
-      } else {
-        loc.triangle = loc.nearest_triangle;
-        loc.bary = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
-      }
+int field_index(const v1::AdaptHeader& h, const std::string& name) {
+  for (int i = 0; i < h.field_names_size(); ++i)
+    if (h.field_names(i) == name) return i;
+  return -1;
+}
+
+// The Lp metric of one sent field (FieldMetric at `path`), graded on the sent mesh when asked.
+grpc::Status field_metric(const Mesh& mesh, const Upload& up, const v1::FieldMetric& f,
+                          const std::string& path, std::vector<Metric2>* out) {
+  const int fi = field_index(up.header, f.field());
+  if (fi < 0) return bad_request(path + ".field", "unknown field");
+  LpMetricOptions lp;
+  if (f.norm() > 0) lp.p = f.norm();
+  if (f.complexity() > 0) lp.complexity = f.complexity();
+  if (f.hmin() > 0) lp.hmin = f.hmin();
+  if (f.hmax() > 0) lp.hmax = f.hmax();
+  if (f.max_anisotropy() > 0) lp.max_anisotropy = f.max_anisotropy();
+  auto lpm = lp_metric(mesh, up.fields[static_cast<std::size_t>(fi)], lp);
+  if (!lpm) return to_grpc(lpm.status(), path);
+  if (f.gradation() > 1.0)
+    AMESH_GRPC_RETURN_IF_ERROR(
+        to_grpc(apply_gradation(mesh, *lpm, f.gradation()), path + ".gradation"));
+  *out = std::move(*lpm);
+  return grpc::Status::OK;
+}
+
+// The metric of header.metric.from_field / from_fields on the sent mesh.
+grpc::Status metric_from_fields(const Mesh& mesh, const Upload& up, std::vector<Metric2>* out) {
+  const v1::MetricSource& ms = up.header.metric();
+  if (ms.has_from_field())
+    return field_metric(mesh, up, ms.from_field(), "header.metric.from_field", out);
+  const v1::FieldsMetric& fs = ms.from_fields();
+  std::vector<std::vector<Metric2>> each(static_cast<std::size_t>(fs.fields_size()));
+  for (int i = 0; i < fs.fields_size(); ++i)
+    AMESH_GRPC_RETURN_IF_ERROR(field_metric(mesh, up, fs.fields(i),
+                                            fmt::format("header.metric.from_fields.fields[{}]", i),
+                                            &each[static_cast<std::size_t>(i)]));
+  auto both = intersect_metrics(each);
+  if (!both) return to_grpc(both.status(), "header.metric.from_fields");
+  if (fs.complexity() > 0) {
+    // Uniform scaling to the total complexity, within the fields' loosest size bounds (a few
+    // fixed-point rounds: clipping moves the complexity).
+    double hmin = std::numeric_limits<double>::infinity(), hmax = 0.0;
+    for (const v1::FieldMetric& f : fs.fields()) {
+      hmin = std::min(hmin, f.hmin() > 0 ? f.hmin() : LpMetricOptions{}.hmin);
+      hmax = std::max(hmax, f.hmax() > 0 ? f.hmax() : LpMetricOptions{}.hmax);
     }
-    if (!loc.inside())
-      return grpc::Status(grpc::StatusCode::INTERNAL,
-                          fmt::format("field transfer: vertex {} could not be located", v));
-    hint = loc.triangle;
-    const auto& t = bg.tri[static_cast<std::size_t>(loc.triangle)];
-    double s = 0.0;
-    for (int j = 0; j < 3; ++j) s += loc.bary[j] * values[static_cast<std::size_t>(t[j])];
-    (*out)[static_cast<std::size_t>(v)] = s;
+    const std::vector<Metric2> raw = *both;
+    double s = 1.0;
+    for (int round = 0; round < 8; ++round) {
+      const double c = metric_complexity(mesh, *both);
+      if (!(c > 0.0) || std::abs(c - fs.complexity()) <= 1e-3 * fs.complexity()) break;
+      s *= fs.complexity() / c;
+      for (std::size_t v = 0; v < raw.size(); ++v)
+        (*both)[v] = Metric2::from_sym(raw[v].sym() * s).clipped(hmin, hmax);
+    }
   }
+  if (fs.gradation() > 1.0)
+    AMESH_GRPC_RETURN_IF_ERROR(to_grpc(apply_gradation(mesh, *both, fs.gradation()),
+                                       "header.metric.from_fields.gradation"));
+  *out = std::move(*both);
+  return grpc::Status::OK;
+}
+
+// Carries header.transfer_fields from the sent mesh onto the new one (amesh::FieldTransfer,
+// one point location or supermesh walk for all fields), with a warning when the new mesh
+// reaches outside the sent one.
+grpc::Status transfer_fields(const Mesh& sent, const Upload& up, const CancelFn& cancel,
+                             JobOutput* out) {
+  const v1::AdaptHeader& h = up.header;
+  const TransferMode mode = h.transfer_mode() == v1::TRANSFER_MODE_CONSERVATIVE
+                                ? TransferMode::kConservative
+                                : TransferMode::kP1;
+  auto t = FieldTransfer::build(sent, out->result.mesh, mode, cancel);
+  if (!t) return to_grpc(t.status(), "transfer_fields");
+  std::vector<std::span<const double>> values;
+  for (int i = 0; i < h.transfer_fields_size(); ++i) {
+    const int fi = field_index(h, h.transfer_fields(i));
+    if (fi < 0)
+      return bad_request(
+          fmt::format("header.transfer_fields[{}]", i),
+          fmt::format("'{}' is not one of header.field_names", h.transfer_fields(i)));
+    values.emplace_back(up.fields[static_cast<std::size_t>(fi)]);
+  }
+  TransferStats st;
+  auto moved = t->apply_all(values, cancel, &st);
+  if (!moved) return to_grpc(moved.status(), "transfer_fields");
+  for (int i = 0; i < h.transfer_fields_size(); ++i)
+    out->fields.push_back({h.transfer_fields(i), std::move((*moved)[static_cast<std::size_t>(i)])});
+  if (st.outside_vertices > 0)
+    out->result.warnings.push_back(
+        fmt::format("field transfer: {} new vertices lie outside the sent mesh and took the value "
+                    "at the nearest point of its boundary",
+                    st.outside_vertices));
+  if (mode == TransferMode::kConservative && st.overlap_area < st.target_area * (1.0 - 1e-9))
+    out->result.warnings.push_back(fmt::format(
+        "conservative transfer: {:.3g} of the new mesh's area lies outside the sent mesh; "
+        "integrals are kept over the overlap only",
+        (st.target_area - st.overlap_area) / st.target_area));
   return grpc::Status::OK;
 }
 
@@ -154,20 +227,7 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
         metrics.emplace_back(up.metric[v], up.metric[v + 1], up.metric[v + 2]);
       std::vector<double>().swap(up.metric);
     } else {
-      const v1::FieldMetric& f = ms.from_field();
-      int fi = 0;
-      while (fi < header.field_names_size() && header.field_names(fi) != f.field()) ++fi;
-      if (fi == header.field_names_size())
-        return bad_request("header.metric.from_field.field", "unknown field");
-      LpMetricOptions lp;
-      if (f.norm() > 0) lp.p = f.norm();
-      if (f.complexity() > 0) lp.complexity = f.complexity();
-      if (f.hmin() > 0) lp.hmin = f.hmin();
-      if (f.hmax() > 0) lp.hmax = f.hmax();
-      if (f.max_anisotropy() > 0) lp.max_anisotropy = f.max_anisotropy();
-      auto lpm = lp_metric(mesh, up.fields[static_cast<std::size_t>(fi)], lp);
-      if (!lpm) return to_grpc(lpm.status(), "header.metric.from_field");
-      metrics = std::move(*lpm);
+      AMESH_GRPC_RETURN_IF_ERROR(metric_from_fields(mesh, up, &metrics));
     }
     auto bg = BackgroundField::create(triangles_only(mesh), std::move(metrics));
     if (!bg) return to_grpc(bg.status(), field_of_background_error(bg.status()));
@@ -175,17 +235,9 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
     input.metric = background;
   }
 
-  // The background mesh with adjacency, for the transfer.
-  std::shared_ptr<const Mesh> transfer_mesh;
-  if (header.transfer_fields_size() > 0) {
-    if (background) {
-      transfer_mesh = std::shared_ptr<const Mesh>(background, &background->mesh());
-    } else {
-      auto m = std::make_shared<Mesh>(triangles_only(mesh));
-      AMESH_GRPC_RETURN_IF_ERROR(to_grpc(build_adjacency(*m), "triangles"));
-      transfer_mesh = m;
-    }
-  }
+  // The sent triangles, for the transfer (its own point locator and adjacency).
+  Mesh sent;
+  if (header.transfer_fields_size() > 0) sent = triangles_only(mesh);
   out->server_timings.push_back({"server.prepare", since(t_prepare)});
 
   const auto t_adapt = Clock::now();
@@ -197,15 +249,7 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
 
   if (header.transfer_fields_size() > 0) {
     const auto t_transfer = Clock::now();
-    for (const std::string& name : header.transfer_fields()) {
-      int fi = 0;
-      while (fi < header.field_names_size() && header.field_names(fi) != name) ++fi;
-      TransferredField tf{name, {}};
-      AMESH_GRPC_RETURN_IF_ERROR(transfer_field(*transfer_mesh,
-                                                up.fields[static_cast<std::size_t>(fi)],
-                                                out->result.mesh, cancel, &tf.values));
-      out->fields.push_back(std::move(tf));
-    }
+    AMESH_GRPC_RETURN_IF_ERROR(transfer_fields(sent, up, cancel, out));
     out->server_timings.push_back({"server.transfer", since(t_transfer)});
   }
   return grpc::Status::OK;

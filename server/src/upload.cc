@@ -63,6 +63,31 @@ grpc::Status check_refs(const char* array, std::uint64_t elements, const Refs& r
   return grpc::Status::OK;
 }
 
+// The options of one field's metric (FieldMetric at `path`), against the declared names.
+grpc::Status check_field_metric(const v1::FieldMetric& f, const std::string& path,
+                                const std::set<std::string>& names) {
+  if (!names.count(f.field()))
+    return bad_request(path + ".field",
+                       fmt::format("'{}' is not one of header.field_names", f.field()));
+  if (std::isnan(f.norm()) || f.norm() < 0)
+    return bad_request(path + ".norm", fmt::format("norm p = {} (must be > 0, or +inf)", f.norm()));
+  if (!finite_nonneg(f.complexity()))
+    return bad_request(path + ".complexity",
+                       fmt::format("complexity {} (must be finite and > 0)", f.complexity()));
+  if (!finite_nonneg(f.hmin()) || !finite_nonneg(f.hmax()))
+    return bad_request(path + ".hmin", fmt::format("hmin {} / hmax {} must be finite and >= 0",
+                                                   f.hmin(), f.hmax()));
+  if (f.hmin() > 0 && f.hmax() > 0 && f.hmin() > f.hmax())
+    return bad_request(path + ".hmin", fmt::format("hmin {} > hmax {}", f.hmin(), f.hmax()));
+  if (!finite_nonneg(f.max_anisotropy()) || (f.max_anisotropy() > 0 && f.max_anisotropy() < 1))
+    return bad_request(path + ".max_anisotropy",
+                       fmt::format("{} (must be 0 or >= 1)", f.max_anisotropy()));
+  if (!finite_nonneg(f.gradation()) || (f.gradation() > 0 && f.gradation() <= 1))
+    return bad_request(path + ".gradation",
+                       fmt::format("{} (must be 0 = off, or a ratio > 1)", f.gradation()));
+  return grpc::Status::OK;
+}
+
 template <typename T, typename Src>
 void append(std::vector<T>& dst, const Src& src) {
   dst.insert(dst.end(), src.begin(), src.end());
@@ -121,6 +146,9 @@ grpc::Status UploadAssembler::add_header(const v1::AdaptHeader& h) {
       return bad_request(where, fmt::format("'{}' is not one of header.field_names", n));
     if (!transfer.insert(n).second) return bad_request(where, fmt::format("'{}' listed twice", n));
   }
+  if (!v1::TransferMode_IsValid(h.transfer_mode()))
+    return bad_request("header.transfer_mode", fmt::format("unknown transfer mode {}",
+                                                           static_cast<int>(h.transfer_mode())));
   if (h.transfer_fields_size() > 0 && nt == 0)
     return bad_request("header.transfer_fields",
                        "fields are interpolated on the sent triangles, but header.num_triangles "
@@ -143,36 +171,44 @@ grpc::Status UploadAssembler::add_header(const v1::AdaptHeader& h) {
                            "a per-vertex metric is interpolated on the sent triangles, but none "
                            "are announced (0)");
       break;
-    case v1::MetricSource::kFromField: {
-      const v1::FieldMetric& f = ms.from_field();
-      if (!names.count(f.field()))
-        return bad_request("header.metric.from_field.field",
-                           fmt::format("'{}' is not one of header.field_names", f.field()));
+    case v1::MetricSource::kFromField:
+      AMESH_GRPC_RETURN_IF_ERROR(
+          check_field_metric(ms.from_field(), "header.metric.from_field", names));
       if (nt == 0)
         return bad_request("header.num_triangles",
                            "a metric from a field needs the sent triangles, but none are "
                            "announced (0)");
-      if (std::isnan(f.norm()) || f.norm() < 0)
-        return bad_request("header.metric.from_field.norm",
-                           fmt::format("norm p = {} (must be > 0, or +inf)", f.norm()));
-      if (!finite_nonneg(f.complexity()))
-        return bad_request("header.metric.from_field.complexity",
-                           fmt::format("complexity {} (must be finite and > 0)", f.complexity()));
-      if (!finite_nonneg(f.hmin()) || !finite_nonneg(f.hmax()))
-        return bad_request(
-            "header.metric.from_field.hmin",
-            fmt::format("hmin {} / hmax {} must be finite and >= 0", f.hmin(), f.hmax()));
-      if (f.hmin() > 0 && f.hmax() > 0 && f.hmin() > f.hmax())
-        return bad_request("header.metric.from_field.hmin",
-                           fmt::format("hmin {} > hmax {}", f.hmin(), f.hmax()));
-      if (!finite_nonneg(f.max_anisotropy()) || (f.max_anisotropy() > 0 && f.max_anisotropy() < 1))
-        return bad_request("header.metric.from_field.max_anisotropy",
-                           fmt::format("{} (must be 0 or >= 1)", f.max_anisotropy()));
+      break;
+    case v1::MetricSource::kFromFields: {
+      const v1::FieldsMetric& fs = ms.from_fields();
+      if (fs.fields_size() == 0)
+        return bad_request("header.metric.from_fields.fields",
+                           "no field: list at least one FieldMetric");
+      std::set<std::string> used;
+      for (int i = 0; i < fs.fields_size(); ++i) {
+        const std::string path = fmt::format("header.metric.from_fields.fields[{}]", i);
+        AMESH_GRPC_RETURN_IF_ERROR(check_field_metric(fs.fields(i), path, names));
+        if (!used.insert(fs.fields(i).field()).second)
+          return bad_request(path + ".field",
+                             fmt::format("'{}' listed twice", fs.fields(i).field()));
+      }
+      if (!finite_nonneg(fs.complexity()))
+        return bad_request("header.metric.from_fields.complexity",
+                           fmt::format("complexity {} (must be finite and >= 0; 0 = the "
+                                       "fields' own)",
+                                       fs.complexity()));
+      if (!finite_nonneg(fs.gradation()) || (fs.gradation() > 0 && fs.gradation() <= 1))
+        return bad_request("header.metric.from_fields.gradation",
+                           fmt::format("{} (must be 0 = off, or a ratio > 1)", fs.gradation()));
+      if (nt == 0)
+        return bad_request("header.num_triangles",
+                           "a metric from fields needs the sent triangles, but none are "
+                           "announced (0)");
       break;
     }
     default:
       return bad_request("header.metric",
-                         "no metric source: set analytic, per_vertex or from_field");
+                         "no metric source: set analytic, per_vertex, from_field or from_fields");
   }
 
   // Options.

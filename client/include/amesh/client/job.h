@@ -66,6 +66,21 @@ struct Job {
   std::size_t upload_chunk_bytes = kDefaultUploadChunkBytes;  // per message, well under 4 MiB
 };
 
+// Shorthands for job.header (which may as well be edited directly):
+// carry the fields `names` (of job.fields) onto the new mesh, by P1 interpolation or by the
+// conservative L2 projection (v1::TRANSFER_MODE_CONSERVATIVE: integrals preserved);
+//   set_transfer(job, {"rho", "e"}, v1::TRANSFER_MODE_CONSERVATIVE);
+void set_transfer(Job& job, const std::vector<std::string>& names,
+                  v1::TransferMode mode = v1::TRANSFER_MODE_P1);
+// the metric: the intersection of the Lp metrics of several fields (each with its own norm,
+// complexity and bounds), scaled to a total `complexity` when > 0, graded on the sent mesh when
+// gradation > 1 (v1::FieldsMetric; replaces any metric source set before).
+//   v1::FieldMetric a;  a.set_field("u");  a.set_complexity(4000);
+//   v1::FieldMetric b = a;  b.set_field("v");
+//   set_metric_from_fields(job, {a, b}, 1.5, 6000);
+void set_metric_from_fields(Job& job, const std::vector<v1::FieldMetric>& fields,
+                            double gradation = 0.0, double complexity = 0.0);
+
 struct TransferStats {
   std::uint64_t messages_sent = 0, bytes_sent = 0;
   std::uint64_t messages_received = 0, bytes_received = 0;

@@ -2,11 +2,13 @@
 //
 // The server's work on one request, without any transport: an Upload (already checked on the
 // wire) is converted to the core's input (Domain::from_mesh_boundary + Domain::validate, the
-// metric field: analytic, background tensors, or Lp metric of a field), meshed by
-// amesh::adapt, the requested fields are transferred (P1 interpolation by point location in the
-// sent mesh), and the answer is cut into AdaptEvent messages. The gRPC handler runs execute() on
-// a worker and emit_events() on its own thread; the CLI's --local path runs both in-process, so
-// a local result is the same bytes as a remote one.
+// metric field: analytic, background tensors, the Lp metric of a field, or the intersection of
+// the Lp metrics of several fields, each optionally graded on the sent mesh), meshed by
+// amesh::adapt, the requested fields are carried onto the new mesh by amesh::FieldTransfer
+// (header.transfer_mode: P1 interpolation, or the conservative L2 projection), and the answer
+// is cut into AdaptEvent messages. No geometry here: all of it is the core's. The gRPC handler runs
+// execute() on a worker and emit_events() on its own thread; the CLI's --local path runs both
+// in-process, so a local result is the same bytes as a remote one.
 //
 //   JobOutput out;
 //   AMESH_GRPC_RETURN_IF_ERROR(execute(std::move(upload), limits, amesh::adapt, progress,

@@ -4,7 +4,9 @@
 // and the concatenated arrays), checking everything that can be checked on the wire without
 // geometry: one header and first, counts that agree with the header, whole elements per chunk,
 // index ranges, NaN / infinite coordinates, non-finite or non-SPD tensors (Metric2::validate),
-// names of fields, option ranges, and the server's limits (vertices, bytes). Errors are
+// names of fields (sent, transferred, used for the metric), field lengths (num_vertices each) and
+// NaN / infinite field values ("fields['u'].values[7]"), option ranges (metric from fields,
+// transfer mode), and the server's limits (vertices, bytes). Errors are
 // INVALID_ARGUMENT naming the field and index (google.rpc.BadRequest), or RESOURCE_EXHAUSTED
 // (google.rpc.QuotaFailure) for limits. Closedness and self-intersection of the boundary are the
 // core's business (Domain::validate, called by the pipeline).
