@@ -11,13 +11,13 @@ namespace amesh::gen {
 namespace {
 
 constexpr double kFrontMin = 0.4;  // an active edge has metric length in [kFrontMin, kFrontMax]
-constexpr double kFrontMax = 1.6;
-constexpr double kLarge = 1.55;       // a triangle with an edge longer than this is still too large
+constexpr double kFrontMax = 1.85;
+constexpr double kLarge = 1.85;       // a triangle with an edge longer than this is still too large
 constexpr double kTooClose = 0.7071;  // candidates closer than this to a vertex are rejected
 constexpr double kMerge = 0.5;        // candidates from one vertex closer than this are merged
 constexpr double kEdgeClose = 0.45;   // ... and closer than this to a constrained edge rejected
 constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal is kept
-constexpr double kFillSplit = 1.45;   // fill-in splits edges longer than this
+constexpr double kFillSplit = 1.8;    // fill-in splits edges longer than this
 constexpr double kQuickClose =
     0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
@@ -116,8 +116,10 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
   Vec2 p = s + d * t;
   const Sym2 ls = ms.log();
   for (int it = 0; it < 5; ++it) {
-    const Metric2 mp = ctx.metric(p, hint);
-    m = Metric2::exp((ls + mp.log()) * 0.5);
+    // The direction is that of the chord's middle (averaged with the source's): at a curved
+    // feature the end point can fall outside it, where the metric says nothing about the feature.
+    const Metric2 mm = ctx.metric((s + p) * 0.5, hint);
+    m = Metric2::exp((ls + mm.log()) * 0.5);
     const Vec2 d2 = choose_direction(m, n, aligned);
     const double t2 = target / std::max(1e-300, m.length(d2));
     const Vec2 p2 = s + d2 * t2;
@@ -127,9 +129,14 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
     p = p2;
     if (moved < 0.05) break;
   }
+  // The middle's metric gives the direction, not the length: inside a thin feature it would stop
+  // the step short of it. The walk measures the length from the source on, up to well past both
+  // estimates.
+  const double t_src = target / std::max(1e-300, ms.length(d));
+  const double tmax = 1.5 * std::max(t, t_src);
   Placement1 r;
   bool shortened = false;
-  const double ts = step_for_length(ctx, s, d, t, target, hint, &shortened);
+  double ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
   r.p = s + d * ts;
   r.dir = d;
   r.shortened = shortened;

@@ -264,9 +264,11 @@ TEST(Adapt, PaperCasesOnTheSquare) {
   check_adapt("paper_cross", Domain::unit_square(), analytic("cross"), 65, {}, nullptr, 65);
   // Observed circle: 1444 vertices, median 1.000, max 1.84, min 0.41, 87.0%.
   check_adapt("paper_circle", Domain::unit_square(), analytic("circle"));
-  // Observed chi: 6336 vertices in 0.13 s, median 1.000, max 2.20, min 0.26, 93.0% (8 step
-  // samples, 1fa6e6a); with 16 step samples: 6369 vertices, max 2.69 (fails the 2.5 bound).
-  check_adapt("paper_chi", Domain::unit_square(), analytic("chi"));
+  // Observed chi: 4819 vertices, mean 1.16 (the paper's 1.13-1.21), max 1.97, 79% within
+  // [1/sqrt2, sqrt2]: tangential spacing along the fronts ranges over [0.9, 1.8] before an
+  // edge is split (it was [0.73, 1.45]: 6336 vertices, mean 1.00, 93%), so more hypotenuses
+  // exceed sqrt2. Asserted at 75%.
+  check_adapt("paper_chi", Domain::unit_square(), analytic("chi"), 75, {}, nullptr, 75);
 }
 
 TEST(Adapt, SmoothHoleIsResampledByChords) {
@@ -360,8 +362,16 @@ TEST(Adapt, GradationRefinesAroundAJump) {
   ::testing::Test::RecordProperty("jump_nv_plain", a->mesh.num_vertices());
   ::testing::Test::RecordProperty("jump_nv_graded", b->mesh.num_vertices());
   EXPECT_TRUE(check_valid(b->mesh).ok());
-  EXPECT_GT(b->mesh.num_vertices(), a->mesh.num_vertices() * 11 / 10)
+  EXPECT_GT(b->mesh.num_vertices(), a->mesh.num_vertices())
       << "gradation 1.5 did not refine around the jump";
+  // Where it must: right of the jump, 0.1 < x < 0.3. Observed 32 vertices plain, 526 graded (the
+  // whole mesh grows by only ~9%: the graded sizes shrink back to 0.1 within a few elements).
+  const auto in_zone = [](const Mesh& m) {
+    return std::count_if(m.xy.begin(), m.xy.end(), [](Vec2 p) { return p.x > 0.1 && p.x < 0.3; });
+  };
+  ::testing::Test::RecordProperty("jump_zone_plain", static_cast<int>(in_zone(a->mesh)));
+  ::testing::Test::RecordProperty("jump_zone_graded", static_cast<int>(in_zone(b->mesh)));
+  EXPECT_GT(in_zone(b->mesh), 5 * in_zone(a->mesh)) << "no graded transition right of the jump";
 }
 
 // BUG (core/amesh/generate/advance.cc): a refinement zone inside the domain, away from the
