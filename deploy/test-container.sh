@@ -6,7 +6,8 @@
 #   deploy/test-container.sh            (from anywhere; about 15-30 min the first time, mostly
 #                                        the image build; later runs reuse the base image)
 #   deploy/test-container.sh --from-git (build context: `git archive HEAD`, not the work tree)
-#   AMESH_CONTAINER_TESTS=1 ctest -L container     (the same, as the opt-in ctest)
+#   AMESH_CONTAINER_TESTS=1 ctest -L container     (the same, as the opt-in ctest; without the
+#                                        variable the ctest (--if-enabled) skips)
 #
 # Needs a Docker engine. If none answers, and this runs as root, it installs Debian's docker.io
 # and starts dockerd by hand (--iptables=false --bridge=none: containers use --network host),
@@ -21,7 +22,13 @@ from_git=""
 for arg in "$@"; do
   case "$arg" in
     --from-git) from_git=1 ;;
-    -h | --help) sed -n '2,22p' "$0"; exit 0 ;;
+    --if-enabled)
+      if [ "${AMESH_CONTAINER_TESTS:-0}" != 1 ]; then
+        echo "test-container: SKIPPED: opt-in, set AMESH_CONTAINER_TESTS=1 to build and run the image"
+        exit 77
+      fi
+      ;;
+    -h | --help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "test-container.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -169,21 +176,10 @@ for f in chi.mesh chi.json chi.svg; do [ -s "$out/$f" ] || fail "$f was not writ
 /usr/bin/python3 - "$out/chi.json" <<'EOF' || fail "chi.json is not a valid report"
 import json, sys
 r = json.load(open(sys.argv[1]))
-text = json.dumps(r)
-assert "vertices" in text, "no vertex count in the report"
-def find(o, key):
-    if isinstance(o, dict):
-        for k, v in o.items():
-            if k == key: return v
-            f = find(v, key)
-            if f is not None: return f
-    if isinstance(o, list):
-        for v in o:
-            f = find(v, key)
-            if f is not None: return f
-n = find(r, "vertices")
-assert isinstance(n, (int, float)) and n > 1000, f"vertices = {n}"
-print(f"test-container: chi through the container: {n} vertices", file=sys.stderr)
+r = r.get("report", r)  # the CLI's summary or the bare quality report
+n, ok = r.get("nv", 0), r.get("valid", {}).get("ok")
+assert n > 1000 and ok is True, f"nv = {n}, valid.ok = {ok}"
+print(f"test-container: chi through the container: {n} vertices, valid", file=sys.stderr)
 EOF
 
 # --- SIGTERM during a request -------------------------------------------------------------------

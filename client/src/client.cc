@@ -1,8 +1,10 @@
 // Client: the MeshAdapter stub with chunked upload, reassembly, deadlines and cancellation.
 #include "amesh/client/client.h"
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -17,6 +19,33 @@ namespace {
 void prepare_context(grpc::ClientContext& ctx, const std::string& token, const Deadline& deadline) {
   if (deadline) ctx.set_deadline(*deadline);
   if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+}
+
+// The channel's default service config: the load-balancing policy and the retry policy.
+std::string service_config_json(const ClientOptions& o) {
+  std::string cfg = "{";
+  if (o.round_robin) cfg += R"("loadBalancingConfig": [{"round_robin": {}}])";
+  if (o.retry_unavailable && o.retry_max_attempts > 1) {
+    if (o.round_robin) cfg += ", ";
+    cfg += R"("methodConfig": [{"name": [{"service": "amesh.v1.MeshAdapter"},)"
+           R"( {"service": "grpc.health.v1.Health"}], "retryPolicy": {"maxAttempts": )" +
+           std::to_string(std::min(o.retry_max_attempts, 5)) +
+           R"(, "initialBackoff": "0.1s", "maxBackoff": "2s", "backoffMultiplier": 2,)"
+           R"( "retryableStatusCodes": ["UNAVAILABLE"]}}])";
+  }
+  return cfg + "}";
+}
+
+// Sleeps `d` in small steps; false when the deadline would pass or the caller cancels first.
+bool backoff_sleep(std::chrono::milliseconds d, const Deadline& deadline,
+                   const Client::CancelFn& cancel) {
+  const auto end = std::chrono::steady_clock::now() + d;
+  if (deadline && std::chrono::system_clock::now() + d >= *deadline) return false;
+  while (std::chrono::steady_clock::now() < end) {
+    if (cancel && cancel()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 }  // namespace
@@ -53,10 +82,12 @@ const char* health_status_name(HealthStatus status) {
 }
 
 Client::Client(const std::string& target, const ClientOptions& options)
-    : token_(options.bearer_token) {
+    : token_(options.bearer_token), adapt_attempts_(std::max(1, options.adapt_attempts)) {
   grpc::ChannelArguments args;
-  if (options.round_robin)
-    args.SetServiceConfigJSON(R"({"loadBalancingConfig": [{"round_robin": {}}]})");
+  const std::string config = service_config_json(options);
+  if (config != "{}") args.SetServiceConfigJSON(config);
+  // On by default since gRPC 1.42; explicit so that an older library honours the policy too.
+  if (options.retry_unavailable) args.SetInt(GRPC_ARG_ENABLE_RETRIES, 1);
   args.SetMaxReceiveMessageSize(options.max_receive_message_bytes);
   if (!options.tls_server_name.empty()) args.SetSslTargetNameOverride(options.tls_server_name);
   std::shared_ptr<grpc::ChannelCredentials> creds =
@@ -72,6 +103,22 @@ Client::Client(std::shared_ptr<grpc::Channel> channel, std::string bearer_token)
 
 Result<AdaptOutput> Client::adapt(const Job& job, const ProgressFn& progress, Deadline deadline,
                                   const CancelFn& cancel) const {
+  std::chrono::milliseconds backoff(100);
+  std::minstd_rand jitter(std::random_device{}());
+  for (int attempt = 1;; ++attempt) {
+    Result<AdaptOutput> out = adapt_once(job, progress, deadline, cancel);
+    if (out || out.error().code != grpc::StatusCode::UNAVAILABLE || attempt >= adapt_attempts_)
+      return out;
+    // Jittered: a wait between half the backoff and the backoff, so callers do not retry in step.
+    const auto wait = std::chrono::milliseconds(
+        backoff.count() / 2 + static_cast<long>(jitter() % (backoff.count() / 2 + 1)));
+    if (!backoff_sleep(wait, deadline, cancel)) return out;
+    backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+  }
+}
+
+Result<AdaptOutput> Client::adapt_once(const Job& job, const ProgressFn& progress,
+                                       Deadline deadline, const CancelFn& cancel) const {
   const auto t0 = std::chrono::steady_clock::now();
   grpc::ClientContext ctx;
   prepare_context(ctx, token_, deadline);

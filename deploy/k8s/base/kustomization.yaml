@@ -1,6 +1,7 @@
 # The amesh base: Deployment, headless Service, HPA, PDB and the flags' ConfigMap.
-# Applied through deploy/k8s (plaintext) or deploy/k8s/overlays/tls. Change the image with `kustomize edit set image amesh=REGISTRY/amesh:TAG` or the images: entry
-# below; flags are the configMapGenerator literals (a change rolls the pods).
+# Applied through deploy/k8s (plaintext) or deploy/k8s/overlays/tls. Change the image with
+# `kustomize edit set image amesh=REGISTRY/amesh:TAG` or the images: entry below; flags are the
+# configMapGenerator literals (a change rolls the pods).
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 labels:

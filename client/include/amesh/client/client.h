@@ -3,12 +3,19 @@
 // Client: a thin C++ API over the amesh.v1.MeshAdapter stub. One channel per Client (cheap to
 // share between threads: every call is independent). Targets are gRPC target strings:
 // "localhost:50051", "dns:///amesh.example:50051", "ipv4:10.0.0.1:50051,10.0.0.2:50051"; with
-// several addresses the calls are balanced round-robin (service config). Calls are never retried
-// automatically: the caller decides (RESOURCE_EXHAUSTED "busy" and UNAVAILABLE are retryable).
+// several addresses the calls are balanced round-robin (service config).
+// Retries: the channel's service config carries a gRPC retry policy (ClientOptions::
+// retry_unavailable, on by default): a call answered UNAVAILABLE before any of its answer arrived
+// (a draining server, a replica that is gone or unreachable) is re-sent by gRPC with exponential
+// backoff, to another replica under round-robin. gRPC cannot retry a call whose answer had
+// started (a replica killed mid-stream); Client::adapt re-issues such a call from the start when
+// the caller opts in with ClientOptions::adapt_attempts > 1 (Adapt has no side effects). Nothing
+// else is retried: RESOURCE_EXHAUSTED "busy" is the caller's decision.
 //
 //   amesh::client::ClientOptions opt;
 //   opt.bearer_token = "s3cret";                        // sent as "authorization: Bearer ..."
 //   opt.credentials = amesh::client::tls_credentials(ca_pem);   // null = plaintext
+//   opt.adapt_attempts = 3;                             // re-issue Adapt lost mid-stream
 //   amesh::client::Client client("ipv4:127.0.0.1:50051,127.0.0.1:50052", opt);
 //   auto out = client.adapt(job, [](const amesh::v1::Progress& p) { show(p); },
 //                           std::chrono::system_clock::now() + std::chrono::seconds(30));
@@ -38,6 +45,17 @@ struct ClientOptions {
   // host (tests: "localhost" while connecting to 127.0.0.1).
   std::string tls_server_name;
   int max_receive_message_bytes = 64 * 1024 * 1024;
+  // gRPC retry policy for UNAVAILABLE (every method of MeshAdapter and Health): up to
+  // retry_max_attempts attempts in all (gRPC caps it at 5), backoff 0.1 s doubling up to 2 s,
+  // randomised. Applies only while no answer was received and the upload still fits gRPC's
+  // per-call retry buffer (grpc.per_rpc_retry_buffer_size, 256 KiB by default).
+  bool retry_unavailable = true;
+  int retry_max_attempts = 5;
+  // Opt-in: Client::adapt re-issues the whole call (upload included) when it ends UNAVAILABLE,
+  // e.g. after its answer had started and the replica died; up to adapt_attempts calls in all,
+  // 0.1 s backoff doubling up to 2 s between them, within the deadline and the cancel predicate.
+  // 1 = one call (gRPC's own retries only).
+  int adapt_attempts = 1;
 };
 
 // TLS channel credentials from PEM text: the CA to trust (empty: the system roots) and, for
@@ -75,9 +93,13 @@ class Client {
   const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
 
  private:
+  Result<AdaptOutput> adapt_once(const Job& job, const ProgressFn& progress, Deadline deadline,
+                                 const CancelFn& cancel) const;
+
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::MeshAdapter::Stub> stub_;
   std::string token_;
+  int adapt_attempts_ = 1;
 };
 
 }  // namespace amesh::client
