@@ -7,6 +7,7 @@ add_library(amesh_client
   src/client.cc
   src/connection.cc
   src/error.cc
+  src/loop.cc
   src/stream.cc)
 add_library(amesh::client ALIAS amesh_client)
 target_compile_features(amesh_client PUBLIC cxx_std_20)
@@ -18,6 +19,9 @@ amesh_warnings(amesh_client)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
+
+# Example solvers driving adapt_loop through a server (client/examples/README in docs/solver.md).
+add_subdirectory(examples)
 
 # The CLI's adapt --local and capabilities --local run the server's pipeline in process.
 if(TARGET amesh)
