@@ -6,6 +6,7 @@
 #   deploy/test-container.sh            (from anywhere; about 15-30 min the first time, mostly
 #                                        the image build; later runs reuse the base image)
 #   deploy/test-container.sh --from-git (build context: `git archive HEAD`, not the work tree)
+#   deploy/test-container.sh --no-build (reuse the image AMESH_IMAGE if it exists)
 #   AMESH_CONTAINER_TESTS=1 ctest -L container     (the same, as the opt-in ctest; without the
 #                                        variable the ctest (--if-enabled) skips)
 #
@@ -19,16 +20,18 @@
 # Exit codes: 0 passed, 1 failed, 77 skipped (no engine could be started; the reason is printed).
 set -euo pipefail
 from_git=""
+no_build=""
 for arg in "$@"; do
   case "$arg" in
     --from-git) from_git=1 ;;
+    --no-build) no_build=1 ;;
     --if-enabled)
       if [ "${AMESH_CONTAINER_TESTS:-0}" != 1 ]; then
         echo "test-container: SKIPPED: opt-in, set AMESH_CONTAINER_TESTS=1 to build and run the image"
         exit 77
       fi
       ;;
-    -h | --help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "test-container.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -132,7 +135,6 @@ say "base image $base ($(elapsed))"
 
 # --- the image ----------------------------------------------------------------------------------
 t_build=$(date +%s)
-say "docker build -t $image (log: $work/build.log)"
 build_args=(build --network host --build-arg BUILD_BASE="$base" --build-arg RUNTIME_BASE="$base"
   --build-arg BUILD_JOBS="${AMESH_BUILD_JOBS:-2}" -t "$image")
 if [ -n "$from_git" ]; then
@@ -140,12 +142,17 @@ if [ -n "$from_git" ]; then
 else
   build() { "$DOCKER" "${build_args[@]}" -f "$repo/deploy/Dockerfile" "$repo"; }
 fi
-if ! build >"$work/build.log" 2>&1; then
-  tail -30 "$work/build.log" >&2
-  fail "docker build failed (see $work/build.log)"
+if [ -n "$no_build" ] && "$DOCKER" image inspect "$image" >/dev/null 2>&1; then
+  say "--no-build: reusing $image (built $("$DOCKER" image inspect -f '{{.Created}}' "$image"))"
+else
+  say "docker build -t $image (log: $work/build.log)"
+  if ! build >"$work/build.log" 2>&1; then
+    tail -30 "$work/build.log" >&2
+    fail "docker build failed (see $work/build.log)"
+  fi
+  say "built $image in $(($(date +%s) - t_build)) s"
 fi
-say "built $image in $(($(date +%s) - t_build)) s, $("$DOCKER" image inspect -f '{{.Size}}' "$image" |
-  awk '{printf "%.0f MB", $1 / 1e6}')"
+say "image size $("$DOCKER" image inspect -f '{{.Size}}' "$image" | awk '{printf "%.0f MB", $1 / 1e6}')"
 [ "$("$DOCKER" image inspect -f '{{.Config.User}}' "$image")" = "10001:10001" ] ||
   fail "the image does not run as the non-root user 10001"
 [ "$("$DOCKER" run --rm --entrypoint id "$image" -u)" = 10001 ] || fail "id -u is not 10001"
