@@ -167,6 +167,12 @@ grpc::Status transfer_fields(const Mesh& sent, const Upload& up, const CancelFn&
         "conservative transfer: {:.3g} of the new mesh's area lies outside the sent mesh; "
         "integrals are kept over the overlap only",
         (st.target_area - st.overlap_area) / st.target_area));
+  if (mode == TransferMode::kConservative && st.overlap_area < st.source_area * (1.0 - 1e-9))
+    out->result.warnings.push_back(fmt::format(
+        "conservative transfer: {:.3g} of the sent mesh's area lies outside the new mesh (a "
+        "curved boundary resampled by chords?); the fields' integrals over it are not carried "
+        "over",
+        (st.source_area - st.overlap_area) / st.source_area));
   return grpc::Status::OK;
 }
 

@@ -194,6 +194,32 @@ TEST_F(TransferService, P1TransferIsExactAtKeptVertices) {
   EXPECT_GE(matched, 4);
 }
 
+TEST_F(TransferService, ConservativeTransferWarnsWhenTheNewMeshCutsTheSentOne) {
+  // A disk as a 96-gon fan (the boundary: the triangles' free edges), per-vertex metric of size
+  // 0.15: the new boundary has fewer points, its chords cut slivers off the sent disk.
+  client::Job job;
+  job.mesh.xy = {0.0, 0.0};
+  const int n = 96;
+  for (int i = 0; i < n; ++i) {
+    job.mesh.xy.push_back(std::cos(2 * M_PI * i / n));
+    job.mesh.xy.push_back(std::sin(2 * M_PI * i / n));
+    job.mesh.triangles.insert(
+        job.mesh.triangles.end(),
+        {0u, 1u + static_cast<std::uint32_t>(i), 1u + static_cast<std::uint32_t>((i + 1) % n)});
+  }
+  job.header.mutable_metric()->mutable_per_vertex();
+  for (int v = 0; v <= n; ++v) job.metric.insert(job.metric.end(), {1 / 0.0225, 0.0, 1 / 0.0225});
+  job.fields = {{"one", std::vector<double>(n + 1, 1.0)}};
+  client::set_transfer(job, {"one"}, v1::TRANSFER_MODE_CONSERVATIVE);
+  auto r = adapt(job);
+  ASSERT_TRUE(r) << r.error().to_string();
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_THAT(r->warnings[0], ::testing::HasSubstr("of the sent mesh's area lies outside the new "
+                                                   "mesh"));
+  // What is kept: the integral over the new mesh (its area, for the constant 1).
+  for (double x : r->fields[0].values) EXPECT_NEAR(x, 1.0, 1e-12);
+}
+
 // ---- Metric from several fields ----------------------------------------------------------------
 
 TEST_F(TransferService, IntersectionOfTwoFieldsMetricsRefinesForBoth) {

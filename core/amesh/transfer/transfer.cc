@@ -82,15 +82,17 @@ void bfs_order(const Mesh& m, std::vector<Index>& order, std::vector<Index>& par
 }
 
 // Source vertices and weights of the P1 interpolant at p; *outside when p is not in the source
+// by more than `tol` (a point off by rounding is not counted, but gets the same treatment)
 // (then the value at the nearest boundary point). `hint` is updated to the triangle used.
 Status weights_at(const Mesh& s, const Locator& loc, Vec2 p, Index& hint, std::array<Index, 3>& v,
-                  std::array<double, 3>& w, bool* outside, bool* coincident) {
+                  std::array<double, 3>& w, double tol, bool* outside, bool* coincident) {
   Location l = loc.locate(s, p, hint);
   Index t = l.triangle;
-  *outside = !l.inside();
-  if (*outside) {
+  *outside = false;
+  if (!l.inside()) {
     t = l.nearest_triangle;
     if (t == kNone) return internal_error("field transfer: a target vertex could not be located");
+    *outside = norm(p - l.nearest_point) > tol;
     std::array<double, 3> b = barycentric(corners_of(s, t), l.nearest_point);
     double sum = 0.0;
     for (double& x : b) {
@@ -235,6 +237,13 @@ Expected<FieldTransfer> FieldTransfer::build(const Mesh& from, const Mesh& to, T
     im->src.assign(nt, {0, 0, 0});
     im->w.assign(nt, {0.0, 0.0, 0.0});
     std::vector<char> done(nt, 0);
+    // Outside by more than rounding: 1e-10 of the source's extent.
+    Vec2 lo = s.xy.empty() ? Vec2{} : s.xy[0], hi = lo;
+    for (const Vec2& p : s.xy) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+    const double tol = 1e-10 * norm(hi - lo);
     std::vector<Index> tri_hint(t.tri.size(), kNone);
     Index hint = kNone;
     std::int64_t count = 0;
@@ -243,7 +252,8 @@ Expected<FieldTransfer> FieldTransfer::build(const Mesh& from, const Mesh& to, T
       bool outside = false, coincident = false;
       AMESH_RETURN_IF_ERROR(weights_at(s, im->locator, t.xy[static_cast<std::size_t>(v)], h,
                                        im->src[static_cast<std::size_t>(v)],
-                                       im->w[static_cast<std::size_t>(v)], &outside, &coincident));
+                                       im->w[static_cast<std::size_t>(v)], tol, &outside,
+                                       &coincident));
       done[static_cast<std::size_t>(v)] = 1;
       im->stats.outside_vertices += outside ? 1 : 0;
       im->stats.coincident_vertices += coincident ? 1 : 0;
@@ -283,6 +293,8 @@ Expected<FieldTransfer> FieldTransfer::build(const Mesh& from, const Mesh& to, T
                               " is in no element (a conservative transfer needs every vertex "
                               "to carry mass)");
   im->stats.target_area = im->target_area;
+  for (std::size_t k = 0; k < s.tri.size(); ++k)
+    im->stats.source_area += tri_area(corners_of(s, static_cast<Index>(k)));
   return FieldTransfer(std::move(im));
 }
 

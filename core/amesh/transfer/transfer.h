@@ -57,16 +57,20 @@ using TransferCancelFn = std::function<bool()>;
 
 struct TransferStats {
   TransferMode mode = TransferMode::kP1;
-  // kP1 (from the build): target vertices outside the source, which took the value at the
-  // nearest point of the source boundary, and target vertices on a source vertex (copied).
+  // kP1 (from the build): target vertices outside the source (by more than 1e-10 of its extent;
+  // all outside ones take the value at the nearest point of the source boundary), and target
+  // vertices on a source vertex (copied).
   std::int64_t outside_vertices = 0;
   std::int64_t coincident_vertices = 0;
   // kConservative (from the apply): the supermesh and the mass-matrix solve.
   std::int64_t supermesh_polygons = 0;  // non-empty (target triangle ∩ source triangle)
+  double source_area = 0.0;             // area of the source mesh
   double target_area = 0.0;             // area of the target mesh
-  double overlap_area = 0.0;            // area of target ∩ source (= target_area when they match)
-  int solver_iterations = 0;            // Jacobi-preconditioned CG, largest over the fields
-  double solver_residual = 0.0;         // relative residual ||M u - b|| / ||b||, largest
+  double overlap_area = 0.0;     // area of target ∩ source (= both areas when the domains match:
+                                 // when it is below source_area, the source's integral over the
+                                 // rest is not carried over)
+  int solver_iterations = 0;     // Jacobi-preconditioned CG, largest over the fields
+  double solver_residual = 0.0;  // relative residual ||M u - b|| / ||b||, largest
 };
 
 // A transfer from one source mesh to one target mesh, built once and applied to any number of

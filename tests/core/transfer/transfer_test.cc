@@ -226,6 +226,7 @@ void expect_conservative(const Mesh& from, const Mesh& to, const Fn& f, const ch
   const double before = integrate_p1(from, u), after = integrate_p1(to, *v);
   EXPECT_LT(rel(after, before), 1e-12) << before << " -> " << after;
   EXPECT_NEAR(st.overlap_area, st.target_area, 1e-12 * st.target_area);
+  EXPECT_NEAR(st.overlap_area, st.source_area, 1e-12 * st.target_area);
   EXPECT_GT(st.supermesh_polygons, to.num_triangles());
   EXPECT_LT(st.solver_residual, 1e-12);
 }
@@ -285,6 +286,43 @@ TEST(TransferConservative, IntegralOverTheOverlapWhenTheTargetIsLarger) {
   EXPECT_NEAR(st.overlap_area, 1.0, 1e-13);
   EXPECT_NEAR(st.target_area, 1.5, 1e-13);
   EXPECT_NEAR(integrate_p1(to, *v), 1.0, 1e-12);
+}
+
+TEST(TransferConservative, CurvedBoundaryResampledByChords) {
+  // A disk as a 96-gon fan, and a generated mesh of it with fewer boundary points: the new
+  // domain is inside the old one. P1: nothing outside. Conservative: the overlap is the new
+  // domain, the slivers between the chords and the old boundary are reported, and the integral
+  // kept is the one over the overlap.
+  const Mesh disk = fixtures::fan(96);
+  auto domain = Domain::from_mesh_boundary(disk);
+  ASSERT_TRUE(domain) << domain.status().to_string();
+  Mesh bg;
+  bg.xy = disk.xy;
+  bg.tri = disk.tri;
+  auto field =
+      BackgroundField::create(bg, std::vector<Metric2>(disk.xy.size(), Metric2::isotropic(0.15)));
+  ASSERT_TRUE(field);
+  auto r = adapt(AdaptInput{*domain, *field});
+  ASSERT_TRUE(r) << r.status().to_string();
+  const Mesh& to = r->mesh;
+  const std::vector<double> one(disk.xy.size(), 1.0);
+  auto p1 = FieldTransfer::build(disk, to, TransferMode::kP1);
+  ASSERT_TRUE(p1);
+  TransferStats sp;
+  const Fn lin = [](Vec2 q) { return 0.5 + q.x - 2.0 * q.y; };
+  auto lv = p1->apply(sample(disk, lin), {}, &sp);
+  ASSERT_TRUE(lv);
+  EXPECT_EQ(sp.outside_vertices, 0);  // boundary points on the 96-gon, up to rounding
+  for (std::size_t i = 0; i < lv->size(); ++i) EXPECT_NEAR((*lv)[i], lin(to.xy[i]), 1e-13);
+  auto c = FieldTransfer::build(disk, to, TransferMode::kConservative);
+  ASSERT_TRUE(c);
+  TransferStats sc;
+  auto v = c->apply(one, {}, &sc);
+  ASSERT_TRUE(v);
+  EXPECT_NEAR(sc.overlap_area, sc.target_area, 1e-12);
+  EXPECT_LT(sc.overlap_area, sc.source_area * (1 - 1e-6)) << "the chords cut the 96-gon";
+  EXPECT_NEAR(integrate_p1(to, *v), sc.overlap_area, 1e-12);
+  for (double x : *v) EXPECT_NEAR(x, 1.0, 1e-12);
 }
 
 // ---- Accuracy against the analytic function -----------------------------------------------------
