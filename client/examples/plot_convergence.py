@@ -22,9 +22,9 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 
-def slope(rows):
+def slope(rows, key="l2"):
     x = np.log([float(r["vertices"]) for r in rows])
-    y = np.log([float(r["l2"]) for r in rows])
+    y = np.log([float(r[key]) for r in rows])
     return float(np.polyfit(x, y, 1)[0])
 
 
@@ -57,14 +57,17 @@ def main():
     un = [r for r in rows if r["kind"] == "uniform"]
 
     # The table.
-    print("| it | N adapted | C | L2 adapted | H1 adapted | time/it (s) | N uniform | L2 uniform "
-          "| H1 uniform | L2 uniform/adapted |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    interp = "l2_interp" in (ad[0] if ad else {})
+    print("| it | N adapted | C | L2 adapted | H1 adapted |%s time/it (s) | N uniform | L2 uniform "
+          "| H1 uniform | L2 uniform/adapted |" % (" L2 of u - I_h u |" if interp else ""))
+    print("|---:|---:|---:|---:|---:|%s---:|---:|---:|---:|---:|" % ("---:|" if interp else ""))
     for i, r in enumerate(ad):
         t = float(r["solve_seconds"]) + float(r["adapt_seconds"])
         line = "| %s | %s | %s | %.3e | %.3e | %.2f |" % (
             r["iteration"], r["vertices"], "-" if float(r["complexity"]) == 0 else
             "%.0f" % float(r["complexity"]), float(r["l2"]), float(r["h1"]), t)
+        if interp:
+            line = line[:line.rindex("%.2f" % t) - 1] + " %.3e | %.2f |" % (float(r["l2_interp"]), t)
         if i < len(un):
             u = un[i]
             line += " %s | %.3e | %.3e | %.1f |" % (u["vertices"], float(u["l2"]), float(u["h1"]),
@@ -73,6 +76,9 @@ def main():
     if len(ad) >= 4:
         print("\nL2 slope over the last four adapted iterations (N %s..%s): %.3f"
               % (ad[-4]["vertices"], ad[-1]["vertices"], slope(ad[-4:])))
+        if "l2_interp" in ad[0]:
+            print("slope of the interpolation error ||u - I_h u||_L2 on the same meshes: %.3f"
+                  % slope(ad[-4:], "l2_interp"))
     if len(un) >= 4:
         print("L2 slope of the uniform grids over the same range: %.3f" % slope(un[-4:]))
 
@@ -125,7 +131,7 @@ def main():
             ax.set_title(title)
         fig.tight_layout()
         p = os.path.join(a.out_dir, "poisson_final_mesh.png")
-        fig.savefig(p, dpi=150)
+        fig.savefig(p, dpi=110)
         print("wrote " + p)
 
 
