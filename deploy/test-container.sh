@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The container image, for real: builds deploy/Dockerfile, runs amesh-server in it, adapts the chi
 # case through it with the image's own CLI, then sends SIGTERM while a larger request is running
-# and checks that the request completes and the container exits 0.
+# and checks that the request completes and the container exits 0. With docker compose (or
+# docker-compose) installed it also brings up deploy/compose.yaml's two replicas and runs its job.
 #
 #   deploy/test-container.sh            (from anywhere; about 15-30 min the first time, mostly
 #                                        the image build; later runs reuse the base image)
@@ -31,7 +32,7 @@ for arg in "$@"; do
         exit 77
       fi
       ;;
-    -h | --help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "test-container.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -214,4 +215,41 @@ grep -q '"draining"' "$out/server.log" || fail "the server log has no drain"
 grep -q '"stopped"' "$out/server.log" || fail "the server log has no stop"
 say "SIGTERM with a request in flight: the request completed, exit 0, $(
   awk -v a="$t_term" -v b="$t_end" 'BEGIN {printf "%.1f", b - a}') s from SIGTERM to exit"
+
+# --- compose: two replicas and the one-shot CLI job ---------------------------------------------
+compose=()
+if "$DOCKER" compose version >/dev/null 2>&1; then compose=("$DOCKER" compose)
+elif command -v docker-compose >/dev/null 2>&1; then compose=(docker-compose); fi
+if [ ${#compose[@]} -eq 0 ]; then
+  say "note: no docker compose / docker-compose: deploy/compose.yaml not run"
+else
+  project="amesh-test-$$"
+  dc=("${compose[@]}" -f "$repo/deploy/compose.yaml" -p "$project" --profile replicas)
+  export AMESH_IMAGE="$image" AMESH_PORT=$((port + 2)) AMESH_METRICS_PORT=$((port + 3))
+  compose_down() { "${dc[@]}" down -v >/dev/null 2>&1 || true; }
+  trap 'compose_down; cleanup' EXIT
+  if ! "${dc[@]}" up -d --no-build >"$work/compose.log" 2>&1; then
+    # A user-defined bridge network needs a kernel and engine that allow it: not the image's fault.
+    if grep -qi "network" "$work/compose.log"; then
+      say "note: compose could not create its network here (see $work/compose.log): not run"
+    else
+      tail -20 "$work/compose.log" >&2
+      fail "docker compose up failed"
+    fi
+  else
+    "${dc[@]}" run --rm adapt >"$out/compose-adapt.txt" 2>&1 ||
+      { tail -20 "$out/compose-adapt.txt" >&2; fail "the compose job (amesh adapt via dns:///amesh:50051) failed"; }
+    grep -q "valid       yes" "$out/compose-adapt.txt" || fail "the compose job's mesh is not valid"
+    healthy=0
+    for _ in $(seq 60); do
+      healthy=$("$DOCKER" ps --filter "name=$project" --format '{{.Status}}' | grep -c '(healthy)' || true)
+      [ "$healthy" = 2 ] && break
+      sleep 0.5
+    done
+    [ "$healthy" = 2 ] || fail "the two compose replicas are not both healthy ($healthy)"
+    t_down=$(date +%s)
+    compose_down
+    say "compose: 2 healthy replicas, the chi job via dns:///amesh:50051 OK, down in $(($(date +%s) - t_down)) s"
+  fi
+fi
 say "PASSED in $(elapsed)"
