@@ -118,6 +118,7 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
     AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds));
   }
   stats.flips += gen::reconnect_all(tri, 8);
+  stats.flips += gen::flip_long_edges(tri, ctx, 4);
   clock.lap("fill");
   if (options.smoothing) {
     ctx.progress("smooth", 0.0, tri.num_vertices());

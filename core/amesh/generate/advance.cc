@@ -501,4 +501,34 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
   return {};
 }
 
+int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
+  const auto measured = [&](Index a, Index b) {
+    LocateHint h = tri.hint[a];
+    return edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
+  };
+  int total = 0;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    int flips = 0;
+    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+      if (!tri.alive[t]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri.nbr[t][j];
+        if (u == kNone || tri.constrained(t, j)) continue;
+        const Index b = tri.v[t][next3(j)], c = tri.v[t][prev3(j)];
+        if (vertex_edge_length(tri, b, c) <= kFillSplit) continue;
+        const double l = measured(b, c);
+        if (l <= kFillSplit) continue;
+        const Index a = tri.v[t][j], d = tri.v[u][tri.nbr_index(u, t)];
+        if (!tri.flippable(t, j) || measured(a, d) >= l) continue;
+        tri.flip(t, j);
+        ++flips;
+        break;  // t changed
+      }
+    }
+    total += flips;
+    if (flips == 0) break;
+  }
+  return total;
+}
+
 }  // namespace amesh::gen

@@ -42,6 +42,12 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
                        std::vector<Index>* inserted = nullptr, bool measure_hidden = true);
 
+// Last resort for edges still longer than the fill's threshold (their splits were refused: a
+// vertex lies close to every split point): flips each into the quad's other diagonal when that
+// is shorter, both measured along the edge in the field. Run after the last reconnection
+// sweep, which would undo it. Returns the flips.
+int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps);
+
 // Metric length of the edge (a, b) from the vertex metrics (geometric law, paper eq. 6).
 inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
   return edge_length_geometric(tri.xy[b] - tri.xy[a], tri.met[a], tri.met[b]);

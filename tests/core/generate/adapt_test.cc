@@ -408,6 +408,49 @@ TEST(Adapt, InteriorRefinementZoneIsFound) {
   }
 }
 
+// A metric of the kind a shock gives: across a circular arc of radius 0.9 centred at
+// (-0.2, 0.5), size hn in the normal direction within ~0.01 of the arc (a Gaussian profile),
+// 0.05 along it and elsewhere; the domain is the square minus a disk the shock passes near.
+// The arc bends by ~15 degrees over one coarse edge and the normal size changes 100x within
+// a few fine layers, where splits of long edges are refused (every split point is close to a
+// vertex of a neighbouring layer). Observed max 8-point metric length before the last-resort
+// flips: 2.15 (hn = 5e-4), after: below 1.9.
+TEST(Adapt, CurvedShockNearAHoleKeepsEdgesBelowTwo) {
+  for (double hn : {2e-3, 5e-4}) {
+    const std::string name = "shock_hn" + std::to_string(hn);
+    auto f = std::make_shared<test::FnField>([hn](Vec2 p) {
+      const Vec2 q = p - Vec2{-0.2, 0.5};
+      const double r = norm(q), dd = (r - 0.9) / 0.01;
+      const double h = hn + (0.05 - hn) * (1 - std::exp(-dd * dd));
+      const Vec2 n = q * (1 / r), t{-n.y, n.x};
+      return Metric2::from_sym(Sym2{n.x * n.x / (h * h) + t.x * t.x / 0.0025,
+                                    n.x * n.y / (h * h) + t.x * t.y / 0.0025,
+                                    n.y * n.y / (h * h) + t.y * t.y / 0.0025});
+    });
+    Domain d = Domain::unit_square();
+    BoundaryLoop hole;
+    for (int i = 0; i < 64; ++i) {
+      const double a = -2 * kPi * i / 64;
+      hole.points.push_back({0.3 + 0.15 * std::cos(a), 0.5 + 0.15 * std::sin(a)});
+    }
+    hole.corner.assign(64, true);  // every vertex kept, so the boundary check is exact
+    d.loops.push_back(hole);
+    AdaptResult res;
+    check_adapt(name, d, f, 75, {}, &res, 75);
+    EXPECT_LE(res.report.edge_length.max, 2.0) << name;
+    EXPECT_GE(res.report.alignment.pct_within_10deg, 80.0) << name;
+  }
+}
+
+// chi on the L-shape: the reentrant corner cuts both fronts. Observed: 4474 vertices, max
+// 1.92 (2.27 before the last-resort flips), 4.3% of angles above 120 degrees.
+TEST(Adapt, ChiOnTheLShapeKeepsEdgesBelowTwo) {
+  AdaptResult res;
+  check_adapt("l_chi", l_shape(), analytic("chi"), 75, {}, &res, 75);
+  EXPECT_LE(res.report.edge_length.max, 2.0);
+  EXPECT_LE(res.report.angles.pct_gt120, 6.0);
+}
+
 TEST(Adapt, Deterministic) {
   const Domain d = square_with_round_hole();
   auto f = analytic("cross", {{"scale", 0.25}});
