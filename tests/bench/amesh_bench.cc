@@ -84,6 +84,7 @@ struct Settings {
   std::string bamg_exe;
   std::vector<double> bamg_ratios{0.0, 1.3};
   int bamg_rounds = 5;
+  double bamg_timeout = 900;  // seconds of wall time per ffbamg run
 };
 
 struct Run {
@@ -235,7 +236,8 @@ Row run_bamg_case(const std::string& name, const std::string& source, double rat
     row.error = exact.status().to_string();
     return row;
   }
-  bench::BamgOptions bo{set.bamg_exe, set.work_dir + "/" + row.tag, 500000, ratio};
+  bench::BamgOptions bo{set.bamg_exe, set.work_dir + "/" + row.tag, 500000, ratio,
+                        set.bamg_timeout};
   const int rounds = source == "bg" ? 1 : std::max(1, set.bamg_rounds);
   Mesh bg = unit_square_grid(source == "bg" ? 200 : 20);
   double total = 0;
@@ -522,7 +524,7 @@ GrowthRow bamg_growth(const std::string& name, double div, const Settings& set,
   bench::BamgOptions bo{set.bamg_exe,
                         set.work_dir + "/growth_bamg_" + name + "_x" + d +
                             (background == nullptr ? "_grid" : "_amesh"),
-                        500000, 0.0};
+                        500000, 0.0, set.bamg_timeout};
   if (Status s = bench::write_bamg_input(
           background == nullptr ? unit_square_grid(200) : *background, **exact, bo);
       !s.ok()) {
@@ -697,6 +699,8 @@ int main(int argc, char** argv) {
   app.add_option("--bamg-ratio", set.bamg_ratios, "BAMG rows for these -ratio values (0: none)");
   app.add_option("--bamg-rounds", set.bamg_rounds, "BAMG rounds for the exact metric");
   app.add_option("--bamg-repeat", set.bamg_repeat, "repeats of BAMG runs (default: --repeat)");
+  app.add_option("--bamg-timeout", set.bamg_timeout,
+                 "kill an ffbamg run after this many seconds of wall time (0: never)");
   app.add_option("--work", set.work_dir, "scratch directory for BAMG files (default: a temp dir)");
   app.add_flag("--growth", growth, "the growth table only");
   app.add_option("--growth-divs", growth_divs, "eps divisors for the growth table (eps/1 always)");

@@ -2,6 +2,7 @@
 #include "bamg_runner.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -97,7 +98,25 @@ Expected<BamgRun> run_bamg(const BamgOptions& options) {
   }
   int st = 0;
   rusage ru{};
-  if (wait4(pid, &st, 0, &ru) != pid) return internal_error("wait4 failed");
+  bool timed_out = false;
+  for (;;) {
+    const pid_t got = wait4(pid, &st, options.timeout_s > 0 ? WNOHANG : 0, &ru);
+    if (got == pid) break;
+    if (got < 0) return internal_error("wait4 failed");
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
+        options.timeout_s) {
+      kill(pid, SIGKILL);
+      wait4(pid, &st, 0, &ru);
+      timed_out = true;
+      break;
+    }
+    usleep(1000);  // the wall figure is ~1 ms late at most
+  }
+  if (timed_out) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%g", options.timeout_s);
+    return cancelled(std::string("ffbamg killed after ") + b + " s wall (--bamg-timeout)");
+  }
   BamgRun r;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +

@@ -31,6 +31,7 @@ struct BamgOptions {
   std::string work_dir;  // scratch files go here (created when missing)
   long nbv = 500000;     // -nbv: vertex limit
   double ratio = 0.0;    // > 0: -ratio (BAMG's gradation); 0: BAMG's default (none)
+  double timeout_s = 0;  // > 0: kill ffbamg after this many seconds of wall time
 };
 
 struct BamgRun {
@@ -46,7 +47,8 @@ struct BamgRun {
 Status write_bamg_input(const Mesh& background, const MetricField& field,
                         const BamgOptions& options);
 // Runs ffbamg once on the files write_bamg_input() wrote; the output is read back.
-// RESOURCE_EXHAUSTED when BAMG reached -nbv (it then stops quietly with a truncated mesh).
+// RESOURCE_EXHAUSTED when BAMG reached -nbv (it then stops quietly with a truncated mesh);
+// CANCELLED when it was killed at timeout_s.
 Expected<BamgRun> run_bamg(const BamgOptions& options);
 // Both, one round: a BAMG mesh for `field` generated from `background`.
 Expected<BamgRun> bamg_generate(const Mesh& background, const MetricField& field,
