@@ -30,7 +30,7 @@ std::uint64_t dkey(Index a, Index b) {
 bool triangle_large(const Tri& tri, Index t) {
   const auto& v = tri.v[t];
   for (int j = 0; j < 3; ++j) {
-    if (vertex_edge_length(tri, v[next3(j)], v[prev3(j)]) > kLarge) return true;
+    if (vertex_edge_longer(tri, v[next3(j)], v[prev3(j)], kLarge)) return true;
   }
   return false;
 }
@@ -250,13 +250,17 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh,
     ring.clear();
     tri.ring(x, ring);
     for (Index t : ring) {
+      double l[3];
+      bool large = false;
       for (int j = 0; j < 3; ++j) {
+        l[j] = vertex_edge_length(tri, tri.v[t][next3(j)], tri.v[t][prev3(j)]);
+        large = large || l[j] > kLarge;
+      }
+      if (!large) continue;
+      for (int j = 0; j < 3; ++j) {
+        if (l[j] < kFrontMin || l[j] > kFrontMax) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
-        if (used.count(dkey(a, b))) continue;
-        const double l = vertex_edge_length(tri, a, b);
-        if (l < kFrontMin || l > kFrontMax) continue;
-        if (!triangle_large(tri, t)) continue;
-        used.insert(dkey(a, b));
+        if (!used.insert(dkey(a, b)).second) continue;
         front.push_back({a, b, t});
       }
     }
@@ -443,8 +447,10 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         const Index u = tri.nbr[t][j];
         if (tri.constrained(t, j) || (u != kNone && u < t)) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+        const bool measure = measure_hidden && pass == 0;
+        if (!measure && !vertex_edge_longer(tri, a, b, kFillSplit)) continue;
         double l = vertex_edge_length(tri, a, b);
-        if (measure_hidden && pass == 0 && l > 0.6 && l <= kFillSplit) {
+        if (measure && l > 0.6 && l <= kFillSplit) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
           l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4));
@@ -515,7 +521,7 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
         const Index u = tri.nbr[t][j];
         if (u == kNone || tri.constrained(t, j)) continue;
         const Index b = tri.v[t][next3(j)], c = tri.v[t][prev3(j)];
-        if (vertex_edge_length(tri, b, c) <= kFillSplit) continue;
+        if (!vertex_edge_longer(tri, b, c, kFillSplit)) continue;
         const double l = measured(b, c);
         if (l <= kFillSplit) continue;
         const Index a = tri.v[t][j], d = tri.v[u][tri.nbr_index(u, t)];

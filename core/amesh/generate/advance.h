@@ -53,4 +53,15 @@ inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
   return edge_length_geometric(tri.xy[b] - tri.xy[a], tri.met[a], tri.met[b]);
 }
 
+// vertex_edge_length(tri, a, b) > threshold, mostly without the logarithm: that length is the
+// logarithmic mean of the two end lengths, which lies between their geometric and arithmetic
+// means.
+inline bool vertex_edge_longer(const Tri& tri, Index a, Index b, double threshold) {
+  const Vec2 e = tri.xy[b] - tri.xy[a];
+  const double la = tri.met[a].length(e), lb = tri.met[b].length(e);
+  if (la + lb <= 2 * threshold) return false;
+  if (la * lb > threshold * threshold) return true;
+  return edge_length_geometric(e, tri.met[a], tri.met[b]) > threshold;
+}
+
 }  // namespace amesh::gen
