@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   int start_cells = 10;
   double gradation = 1.5, hmin = 1e-5, hmax = 0.3, norm = 2.0, sharpness = 100.0;
   bool uniform = false, quality = false, exact_metric = false;
-  std::string csv_path, mesh_path;
+  std::string csv_path, mesh_path, mesh_prefix;
   app.add_option("--server", conn.target, "amesh-server target")->capture_default_str();
   app.add_option("--token-file", conn.token_file, "bearer token file");
   app.add_option("--tls-ca", conn.tls_ca, "CA of the server certificate (enables TLS)");
@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
                "diagnostic: adapt to the interpolant of the exact u instead of u_h");
   app.add_option("--csv", csv_path, "write every row (adapted and uniform) as CSV");
   app.add_option("--mesh-out", mesh_path, "write the last adapted mesh and u_h (text)");
+  app.add_option("--mesh-prefix", mesh_prefix, "write every mesh and u_h to <prefix><k>.txt");
   CLI11_PARSE(app, argc, argv);
 
   auto client = amesh::client::connect(conn);
@@ -154,6 +155,11 @@ int main(int argc, char** argv) {
     for (std::size_t v = 0; v < iu.size(); ++v)
       iu[v] = problem.u(in.mesh->xy[2 * v], in.mesh->xy[2 * v + 1]);
     last_interp = amesh::examples::error_norms(*in.mesh, iu, problem).l2;
+    if (!mesh_prefix.empty()) {
+      const std::string path = mesh_prefix + std::to_string(in.iteration) + ".txt";
+      if (!write_mesh(path, *in.mesh, s.u))
+        return amesh::client::Error(grpc::StatusCode::INTERNAL, "cannot write " + path);
+    }
     amesh::client::SolveOutput out;
     out.fields.push_back({"u", std::move(s.u)});
     if (exact_metric) out.fields.push_back({"u_exact", iu});

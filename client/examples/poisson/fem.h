@@ -59,8 +59,8 @@ class TanhLayer final : public Problem {
   double k_, y0_, a_;
 };
 
-// A polynomial of degree 2, u = x^2 + 2 y^2 - x y + x (for tests: P1 is exact at the vertices
-// in 1D only, but the errors converge at the textbook rates).
+// A smooth solution, u = x^2 + 2 y^2 - x y + x, f = -6 (for tests: the errors converge at the
+// textbook rates, O(h^2) in L2 and O(h) in H1).
 class Quadratic final : public Problem {
  public:
   double u(double x, double y) const override { return x * x + 2 * y * y - x * y + x; }
