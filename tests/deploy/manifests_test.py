@@ -197,8 +197,10 @@ def main():
           "dns:///amesh:50051" in job["command"], "compose adapt: the CLI against the alias")
     check(job["depends_on"]["server"]["condition"] == "service_healthy",
           "compose adapt: waits for a healthy server")
+    # `docker compose` (the plugin) or Debian's docker-compose; `config` needs no engine.
     for tool in (["docker", "compose"], ["docker-compose"]):
-        if shutil.which(tool[0]) and run(tool + ["version"])[0] == 0:
+        if shutil.which(tool[0]) and (tool[0] == "docker-compose" or
+                                      run(tool + ["version"])[0] == 0):
             code, out, err = run(tool + ["-f", os.path.join(deploy, "compose.yaml"),
                                          "--profile", "replicas", "--profile", "job", "config",
                                          "-q"])
