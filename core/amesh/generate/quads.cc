@@ -25,47 +25,33 @@ void merge_quads(const Tri& tri, Mesh& mesh, double max_deviation_deg) {
   };
   std::vector<Pair> pairs;
   const double max_dev = max_deviation_deg * std::numbers::pi / 180.0;
+  // Every interior edge is a candidate (not only the longest of both triangles: in the
+  // near-isotropic parts the triangles are not right-angled, and chi's quads covered 61% of the
+  // area that way, 74% with every edge); the corner angles in the metric decide.
   for (Index t = 0; t < ns; ++t) {
     if (!tri.alive[t]) continue;
-    // The longest edge of t in the metric.
-    int jl = -1;
-    double best = -1;
-    for (int j = 0; j < 3; ++j) {
-      const double l = vertex_edge_length(tri, tri.v[t][next3(j)], tri.v[t][prev3(j)]);
-      if (l > best) {
-        best = l;
-        jl = j;
+    for (int jl = 0; jl < 3; ++jl) {
+      const Index u = tri.nbr[t][jl];
+      if (u == kNone || u < t || tri.constrained(t, jl)) continue;
+      const int ku = tri.nbr_index(u, t);
+      const Index a = tri.v[t][jl], b = tri.v[t][next3(jl)], c = tri.v[t][prev3(jl)];
+      const Index d = tri.v[u][ku];
+      const std::array<Index, 4> q{a, b, d, c};  // counter-clockwise
+      const Metric2 m = Metric2::exp((tri.lm[a] + tri.lm[b] + tri.lm[c] + tri.lm[d]) * 0.25);
+      double worst = 0;
+      bool convex = true;
+      for (int i = 0; i < 4; ++i) {
+        const Vec2 p = tri.xy[q[i]], prev = tri.xy[q[(i + 3) % 4]], next = tri.xy[q[(i + 1) % 4]];
+        if (geometry::orient2d(prev, p, next) <= 0) {
+          convex = false;
+          break;
+        }
+        const double ang = std::acos(m.cos_angle(next - p, prev - p));
+        worst = std::max(worst, std::abs(ang - std::numbers::pi / 2));
       }
+      if (!convex || worst > max_dev) continue;
+      pairs.push_back({worst, t, u, q});
     }
-    const Index u = tri.nbr[t][jl];
-    if (u == kNone || u < t || tri.constrained(t, jl)) continue;
-    const int ku = tri.nbr_index(u, t);
-    // Must also be u's longest edge.
-    bool longest = true;
-    const double lu = best;
-    for (int j = 0; j < 3; ++j) {
-      if (j == ku) continue;
-      const double l = vertex_edge_length(tri, tri.v[u][next3(j)], tri.v[u][prev3(j)]);
-      if (l > lu * (1 + 1e-12)) longest = false;
-    }
-    if (!longest) continue;
-    const Index a = tri.v[t][jl], b = tri.v[t][next3(jl)], c = tri.v[t][prev3(jl)];
-    const Index d = tri.v[u][ku];
-    const std::array<Index, 4> q{a, b, d, c};  // counter-clockwise
-    const Metric2 m = Metric2::exp((tri.lm[a] + tri.lm[b] + tri.lm[c] + tri.lm[d]) * 0.25);
-    double worst = 0;
-    bool convex = true;
-    for (int i = 0; i < 4; ++i) {
-      const Vec2 p = tri.xy[q[i]], prev = tri.xy[q[(i + 3) % 4]], next = tri.xy[q[(i + 1) % 4]];
-      if (geometry::orient2d(prev, p, next) <= 0) {
-        convex = false;
-        break;
-      }
-      const double ang = std::acos(m.cos_angle(next - p, prev - p));
-      worst = std::max(worst, std::abs(ang - std::numbers::pi / 2));
-    }
-    if (!convex || worst > max_dev) continue;
-    pairs.push_back({worst, t, u, q});
   }
   std::stable_sort(pairs.begin(), pairs.end(),
                    [](const Pair& x, const Pair& y) { return x.score < y.score; });

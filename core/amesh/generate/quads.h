@@ -1,9 +1,10 @@
 // File: amesh/generate/quads.h  (internal)
 //
-// Quad-dominant merge: two triangles sharing an edge become one quad when the edge is the
-// longest (metric) edge of both — the hypotenuse of a right-angle pair — the quad is strictly
-// convex and its metric corner angles are all within `max_deviation_deg` of 90 degrees. Pairs
-// are taken greedily, best first (deterministic order), each triangle in at most one quad.
+// Quad-dominant merge: two triangles sharing an interior edge (usually the hypotenuse of a
+// right-angle pair) become one quad when the quad is strictly convex and its metric corner
+// angles (mean log-metric of its four vertices) are all within `max_deviation_deg` of 90
+// degrees. Pairs are taken greedily, best first (deterministic order), each triangle in at
+// most one quad.
 #pragma once
 
 #include "amesh/generate/context.h"

@@ -633,5 +633,35 @@ TEST(Adapt, QuadDominantCross) {
   EXPECT_GT(frac, 0.3);
 }
 
+// Issue 3: quad-dominant chi with >= 70% of the area in quads, every quad convex. Observed:
+// 74.4% (61.0% when only pairs across the longest edge of both triangles were merged).
+TEST(Adapt, QuadDominantChiCoversMostOfTheArea) {
+  AdaptOptions opt;
+  opt.quad_dominant = true;
+  opt.compute_report = false;
+  auto r = adapt({Domain::unit_square(), analytic("chi")}, opt);
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  const Mesh& m = r->mesh;
+  EXPECT_TRUE(check_valid(m).ok());
+  const auto area = [&](const Index* v, int n) {
+    double a = 0;
+    for (int k = 0; k < n; ++k) {
+      const Vec2 p = m.xy[v[k]], q = m.xy[v[(k + 1) % n]];
+      a += p.x * q.y - p.y * q.x;
+    }
+    return 0.5 * a;
+  };
+  double quads = 0, tris = 0;
+  for (const auto& q : m.quad) {
+    quads += area(q.data(), 4);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_GT(geometry::orient2d(m.xy[q[(k + 3) % 4]], m.xy[q[k]], m.xy[q[(k + 1) % 4]]), 0);
+  }
+  for (const auto& t : m.tri) tris += area(t.data(), 3);
+  EXPECT_NEAR(quads + tris, 1.0, 1e-10);
+  ::testing::Test::RecordProperty("chi_quad_area_pct", std::to_string(100 * quads));
+  EXPECT_GE(quads / (quads + tris), 0.70);
+}
+
 }  // namespace
 }  // namespace amesh
