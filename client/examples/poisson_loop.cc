@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   opt.complexity_factor = 2.0;
   opt.settle_vertices = 0.0;  // a doubling schedule never settles: run every iteration
   int start_cells = 10;
-  double gradation = 1.5, hmin = 1e-5, hmax = 0.3, norm = 2.0, sharpness = 100.0;
+  double gradation = 1.5, hmin = 1e-5, hmax = 0.3, norm = 2.0, sharpness = 100.0, phase = 0.0;
   bool uniform = false, quality = false, exact_metric = false;
   std::string csv_path, mesh_path, mesh_prefix;
   app.add_option("--server", conn.target, "amesh-server target")->capture_default_str();
@@ -111,6 +111,10 @@ int main(int argc, char** argv) {
   app.add_option("--sharpness", sharpness, "k of u = tanh(k (y - 0.5 - 0.25 sin 2 pi x))")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--phase", phase,
+                 "u = tanh(k (y - 0.5 - 0.25 sin(2 pi x + phase))); pi/2: the layer meets the "
+                 "walls at right angles")
+      ->capture_default_str();
   app.add_flag("--uniform", uniform, "also solve on structured grids with the same N");
   app.add_flag("--quality", quality,
                "ask for the quality report and print the metric edge lengths");
@@ -127,7 +131,7 @@ int main(int argc, char** argv) {
     return 3;
   }
 
-  const amesh::examples::TanhLayer problem(sharpness);
+  const amesh::examples::TanhLayer problem(sharpness, 0.5, 0.25, phase);
   opt.metric.set_norm(norm);
   opt.metric.set_hmin(hmin);
   opt.metric.set_hmax(hmax);

@@ -110,14 +110,16 @@ bool mesh_indices_ok(const client::MeshData& m, std::string* why) {
 
 }  // namespace
 
-double TanhLayer::level(double x, double y) const { return y - y0_ - a_ * std::sin(2 * kPi * x); }
+double TanhLayer::level(double x, double y) const {
+  return y - y0_ - a_ * std::sin(2 * kPi * x + phase_);
+}
 
 double TanhLayer::u(double x, double y) const { return std::tanh(k_ * level(x, y)); }
 
 Vec TanhLayer::grad(double x, double y) const {
   const double t = std::tanh(k_ * level(x, y));
   const double g = k_ * (1.0 - t * t);
-  const double sx = -2 * kPi * a_ * std::cos(2 * kPi * x);
+  const double sx = -2 * kPi * a_ * std::cos(2 * kPi * x + phase_);
   return {g * sx, g};
 }
 
@@ -125,8 +127,8 @@ double TanhLayer::f(double x, double y) const {
   // u = tanh(k s): u_ss = -2 k^2 t (1 - t^2), Δu = u_ss |∇s|^2 + u_s Δs, Δs = s_xx.
   const double t = std::tanh(k_ * level(x, y));
   const double sech2 = 1.0 - t * t;
-  const double sx = -2 * kPi * a_ * std::cos(2 * kPi * x);
-  const double sxx = 4 * kPi * kPi * a_ * std::sin(2 * kPi * x);
+  const double sx = -2 * kPi * a_ * std::cos(2 * kPi * x + phase_);
+  const double sxx = 4 * kPi * kPi * a_ * std::sin(2 * kPi * x + phase_);
   const double lap = -2 * k_ * k_ * t * sech2 * (1.0 + sx * sx) + k_ * sech2 * sxx;
   return -lap;
 }

@@ -42,21 +42,23 @@ class Problem {
   virtual int subdivisions(const std::array<Vec, 3>& /*tri*/) const { return 1; }
 };
 
-// u = tanh(k (y - y0 - a sin(2 pi x))): a layer of width ~1/k along a sine curve. The defaults
-// (k = 100, y0 = 0.5, a = 0.25) are the test case.
+// u = tanh(k (y - y0 - a sin(2 pi x + phase))): a layer of width ~1/k along a sine curve. The
+// defaults (k = 100, y0 = 0.5, a = 0.25, phase 0) are the test case; phase = pi/2 makes
+// the layer meet the side walls at right angles (a cosine).
 class TanhLayer final : public Problem {
  public:
-  explicit TanhLayer(double k = 100.0, double y0 = 0.5, double a = 0.25) : k_(k), y0_(y0), a_(a) {}
+  explicit TanhLayer(double k = 100.0, double y0 = 0.5, double a = 0.25, double phase = 0.0)
+      : k_(k), y0_(y0), a_(a), phase_(phase) {}
   double u(double x, double y) const override;
   Vec grad(double x, double y) const override;
   double f(double x, double y) const override;
   // n = ceil(k * (range of the level function s over the triangle) / 0.3), at most 24, and 1 when
   // the triangle is farther than 6/k (in s) from the layer.
   int subdivisions(const std::array<Vec, 3>& tri) const override;
-  double level(double x, double y) const;  // s = y - y0 - a sin(2 pi x)
+  double level(double x, double y) const;  // s = y - y0 - a sin(2 pi x + phase)
 
  private:
-  double k_, y0_, a_;
+  double k_, y0_, a_, phase_;
 };
 
 // A smooth solution, u = x^2 + 2 y^2 - x y + x, f = -6 (for tests: the errors converge at the
