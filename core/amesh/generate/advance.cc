@@ -431,7 +431,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
 }
 
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted,
-                       bool measure_hidden) {
+                       bool measure_hidden, std::unordered_set<std::uint64_t>* measured) {
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -450,7 +450,8 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         const bool measure = measure_hidden && pass == 0;
         if (!measure && !vertex_edge_longer(tri, a, b, kFillSplit)) continue;
         double l = vertex_edge_length(tri, a, b);
-        if (measure && l > 0.6 && l <= kFillSplit) {
+        if (measure && l > 0.6 && l <= kFillSplit &&
+            (!measured || measured->insert(dkey(std::min(a, b), std::max(a, b))).second)) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
           l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4));

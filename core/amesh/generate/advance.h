@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "amesh/generate/context.h"
@@ -39,8 +40,11 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
 // Splits edges longer than ~1.45 in the metric at their metric midpoint (vertex metrics, and on
 // the first pass, when measure_hidden, a quadrature of the field for edges near unit so that a
 // fine zone between vertices is found); appends the new vertices to *inserted when given.
+// `measured` (optional) remembers the edges already measured by quadrature across calls, so an
+// edge that survives from one call to the next is not measured again.
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
-                       std::vector<Index>* inserted = nullptr, bool measure_hidden = true);
+                       std::vector<Index>* inserted = nullptr, bool measure_hidden = true,
+                       std::unordered_set<std::uint64_t>* measured = nullptr);
 
 // Last resort for edges still longer than the fill's threshold (their splits were refused: a
 // vertex lies close to every split point): flips each into the quad's other diagonal when that
