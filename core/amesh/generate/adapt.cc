@@ -111,16 +111,17 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   // Where fronts met, or a fine zone lies inside coarse triangles, split the long edges and
   // advance again from the new points (a few rounds).
   std::vector<Index> seeds;
-  std::unordered_set<std::uint64_t> measured;
+  gen::KeySet measured;
   for (int round = 0; round < 4; ++round) {
     seeds.clear();
     AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured));
     if (seeds.empty() || round == 3) break;
     AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds));
   }
+  clock.lap("fill");
   stats.flips += gen::reconnect_all(tri, 8);
   stats.flips += gen::flip_long_edges(tri, ctx, 4);
-  clock.lap("fill");
+  clock.lap("reconnect");
   if (options.smoothing) {
     ctx.progress("smooth", 0.0, tri.num_vertices());
     AMESH_RETURN_IF_ERROR(gen::smooth(tri, ctx));

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 #include "amesh/generate/reconnect.h"
 #include "amesh/geometry/predicates.h"
@@ -243,9 +242,8 @@ struct FrontEdge {
 };
 
 // Adds to `front` the active edges of the triangles around the vertices in `fresh`.
-void collect_front(const Tri& tri, const std::vector<Index>& fresh,
-                   std::unordered_set<std::uint64_t>& used, std::vector<FrontEdge>& front,
-                   std::vector<Index>& ring) {
+void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used,
+                   std::vector<FrontEdge>& front, std::vector<Index>& ring) {
   for (Index x : fresh) {
     ring.clear();
     tri.ring(x, ring);
@@ -260,7 +258,7 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh,
       for (int j = 0; j < 3; ++j) {
         if (l[j] < kFrontMin || l[j] > kFrontMax) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
-        if (!used.insert(dkey(a, b)).second) continue;
+        if (!used.insert(dkey(a, b))) continue;
         front.push_back({a, b, t});
       }
     }
@@ -272,7 +270,7 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh,
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vector<Index>* seeds) {
   const AdaptOptions& opt = ctx.options();
   const bool ap = opt.placement == Placement::kAdvancingPoint;
-  std::unordered_set<std::uint64_t> used;
+  KeySet used;
   std::vector<FrontEdge> front, next_front;
   std::vector<Index> ring;
   // Initial front: the boundary edges, advancing into the domain; or the edges around seeds.
@@ -431,7 +429,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
 }
 
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted,
-                       bool measure_hidden, std::unordered_set<std::uint64_t>* measured) {
+                       bool measure_hidden, KeySet* measured) {
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -439,19 +437,49 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
   };
   std::vector<Long> longs;
   std::vector<Index> ring;
+  // After the first pass only the triangles near the vertices just inserted (their rings and
+  // the neighbours of those, where the insertion's flips land) can have changed: the other long
+  // edges were tried and refused, and would be again. Keeps the fill linear in the mesh size.
+  std::vector<Index> fresh, cand;
+  std::vector<char> in_cand;
   for (int pass = 0; pass < 32; ++pass) {
     longs.clear();
-    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+    const bool partial = pass > 0;
+    if (partial) {
+      in_cand.assign(static_cast<std::size_t>(tri.num_tri_slots()), 0);
+      cand.clear();
+      const auto add = [&](Index t) {
+        if (t != kNone && tri.alive[t] && !in_cand[static_cast<std::size_t>(t)]) {
+          in_cand[static_cast<std::size_t>(t)] = 1;
+          cand.push_back(t);
+        }
+      };
+      for (Index x : fresh) {
+        ring.clear();
+        tri.ring(x, ring);
+        for (Index t : ring) {
+          add(t);
+          for (Index u : tri.nbr[t]) add(u);
+        }
+      }
+      std::sort(cand.begin(), cand.end());  // the full pass's order
+    }
+    fresh.clear();
+    const Index n_scan = partial ? static_cast<Index>(cand.size()) : tri.num_tri_slots();
+    for (Index it = 0; it < n_scan; ++it) {
+      const Index t = partial ? cand[static_cast<std::size_t>(it)] : it;
       if (!tri.alive[t]) continue;
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];
-        if (tri.constrained(t, j) || (u != kNone && u < t)) continue;
+        if (tri.constrained(t, j)) continue;
+        // Each edge once: from the smaller triangle index, unless that one is not scanned.
+        if (u != kNone && u < t && (!partial || in_cand[static_cast<std::size_t>(u)])) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
         const bool measure = measure_hidden && pass == 0;
         if (!measure && !vertex_edge_longer(tri, a, b, kFillSplit)) continue;
         double l = vertex_edge_length(tri, a, b);
         if (measure && l > 0.6 && l <= kFillSplit &&
-            (!measured || measured->insert(dkey(std::min(a, b), std::max(a, b))).second)) {
+            (!measured || measured->insert(dkey(std::min(a, b), std::max(a, b))))) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
           l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4));
@@ -497,6 +525,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         x = ins.try_insert(pa + d * (shf ? sf : f), t, tri.hint[e.a], 0.6);
       }
       if (x != kNone) {
+        fresh.push_back(x);
         if (inserted) inserted->push_back(x);
         ++added;
         ++stats.fill_inserted;

@@ -8,7 +8,6 @@
 
 #include <cstdint>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include "amesh/generate/context.h"
@@ -40,11 +39,54 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
 // Splits edges longer than ~1.45 in the metric at their metric midpoint (vertex metrics, and on
 // the first pass, when measure_hidden, a quadrature of the field for edges near unit so that a
 // fine zone between vertices is found); appends the new vertices to *inserted when given.
+// A set of 64-bit keys (edge keys) with open addressing: no allocation per key, unlike
+// std::unordered_set, whose nodes made the front bookkeeping slower per vertex as meshes grew.
+class KeySet {
+ public:
+  // True when `key` was not in the set (it is now).
+  bool insert(std::uint64_t key) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    std::size_t i = slot(key);
+    while (slots_[i] != kEmpty) {
+      if (slots_[i] == key) return false;
+      i = (i + 1) & (slots_.size() - 1);
+    }
+    slots_[i] = key;
+    ++size_;
+    return true;
+  }
+  bool contains(std::uint64_t key) const {
+    if (slots_.empty()) return false;
+    for (std::size_t i = slot(key); slots_[i] != kEmpty; i = (i + 1) & (slots_.size() - 1))
+      if (slots_[i] == key) return true;
+    return false;
+  }
+  std::size_t size() const { return size_; }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::size_t slot(std::uint64_t key) const {
+    key ^= key >> 33;  // a 64-bit mix (murmur3's finaliser)
+    key *= 0xff51afd7ed558ccdULL;
+    key ^= key >> 33;
+    return static_cast<std::size_t>(key) & (slots_.size() - 1);
+  }
+  void grow() {
+    std::vector<std::uint64_t> old = std::move(slots_);
+    slots_.assign(old.empty() ? 1024 : 2 * old.size(), kEmpty);
+    size_ = 0;
+    for (std::uint64_t k : old)
+      if (k != kEmpty) insert(k);
+  }
+  std::vector<std::uint64_t> slots_;
+  std::size_t size_ = 0;
+};
+
 // `measured` (optional) remembers the edges already measured by quadrature across calls, so an
 // edge that survives from one call to the next is not measured again.
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
                        std::vector<Index>* inserted = nullptr, bool measure_hidden = true,
-                       std::unordered_set<std::uint64_t>* measured = nullptr);
+                       KeySet* measured = nullptr);
 
 // Last resort for edges still longer than the fill's threshold (their splits were refused: a
 // vertex lies close to every split point): flips each into the quad's other diagonal when that
