@@ -38,17 +38,13 @@ Vec2 choose_direction(const Metric2& m, Vec2 n, bool aligned) {
   if (!aligned) return n;
   const SymEigen e = m.eigen();
   if (e.lambda2 > 0 && e.lambda1 < kIsoRatio * kIsoRatio * e.lambda2) return n;
-  const Vec2 cand[4] = {e.v1, -e.v1, e.v2, -e.v2};
-  Vec2 best = n;
-  double best_cos = -2;
-  for (const Vec2& d : cand) {
-    const double c = m.cos_angle(d, n);
-    if (c > best_cos) {
-      best_cos = c;
-      best = d;
-    }
-  }
-  return best;
+  // The metric cosine of an eigenvector v_i (lambda_i) with n is sqrt(lambda_i) (v_i . n) /
+  // |n|_M: the candidate +-v_i nearest n is the larger sqrt(lambda_i) |v_i . n|, with its sign.
+  const double d1 = dot(e.v1, n), d2 = dot(e.v2, n);
+  const double c1 = std::sqrt(std::max(e.lambda1, 0.0)) * std::abs(d1);
+  const double c2 = std::sqrt(std::max(e.lambda2, 0.0)) * std::abs(d2);
+  if (c1 >= c2) return d1 >= 0 ? e.v1 : -e.v1;
+  return d2 >= 0 ? e.v2 : -e.v2;
 }
 
 // Walks [t0, t1] of s + t d in `sub` pieces with 2-point Gauss each, accumulating metric length in
