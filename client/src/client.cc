@@ -27,8 +27,9 @@ std::string service_config_json(const ClientOptions& o) {
   if (o.round_robin) cfg += R"("loadBalancingConfig": [{"round_robin": {}}])";
   if (o.retry_unavailable && o.retry_max_attempts > 1) {
     if (o.round_robin) cfg += ", ";
-    cfg += R"("methodConfig": [{"name": [{"service": "amesh.v1.MeshAdapter"},)"
-           R"( {"service": "grpc.health.v1.Health"}], "retryPolicy": {"maxAttempts": )" +
+    // MeshAdapter only: a health check reports what it sees at once, it does not retry.
+    cfg += R"("methodConfig": [{"name": [{"service": "amesh.v1.MeshAdapter"}],)"
+           R"( "retryPolicy": {"maxAttempts": )" +
            std::to_string(std::min(o.retry_max_attempts, 5)) +
            R"(, "initialBackoff": "0.1s", "maxBackoff": "2s", "backoffMultiplier": 2,)"
            R"( "retryableStatusCodes": ["UNAVAILABLE"]}}])";

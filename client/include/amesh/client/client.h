@@ -45,7 +45,7 @@ struct ClientOptions {
   // host (tests: "localhost" while connecting to 127.0.0.1).
   std::string tls_server_name;
   int max_receive_message_bytes = 64 * 1024 * 1024;
-  // gRPC retry policy for UNAVAILABLE (every method of MeshAdapter and Health): up to
+  // gRPC retry policy for UNAVAILABLE (the MeshAdapter methods; health() is not retried): up to
   // retry_max_attempts attempts in all (gRPC caps it at 5), backoff 0.1 s doubling up to 2 s,
   // randomised. Applies only while no answer was received and the upload still fits gRPC's
   // per-call retry buffer (grpc.per_rpc_retry_buffer_size, 256 KiB by default).
