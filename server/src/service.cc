@@ -421,7 +421,10 @@ void MeshAdapterService::capabilities(v1::Capabilities* caps) const {
   caps->set_api_version("amesh.v1");
   caps->set_server_version(AMESH_VERSION);
   for (const std::string& n : analytic_field_names()) caps->add_analytic_metrics(n);
-  for (const char* s : {"analytic", "per_vertex", "from_field"}) caps->add_metric_sources(s);
+  for (const char* s : {"analytic", "per_vertex", "from_field", "from_fields"})
+    caps->add_metric_sources(s);
+  caps->add_transfer_modes(v1::TRANSFER_MODE_P1);
+  caps->add_transfer_modes(v1::TRANSFER_MODE_CONSERVATIVE);
   caps->add_placements(v1::PLACEMENT_ADVANCING_POINT);
   caps->add_placements(v1::PLACEMENT_ADVANCING_FRONT);
   caps->set_field_transfer(true);

@@ -407,6 +407,10 @@ TEST(Service, Capabilities) {
       std::vector<std::string>(caps->analytic_metrics().begin(), caps->analytic_metrics().end()),
       ::testing::IsSupersetOf({"chi", "diag", "cross", "circle"}));
   EXPECT_LT(caps->default_output_chunk_bytes(), 1u << 20);
+  EXPECT_THAT(
+      std::vector<std::string>(caps->metric_sources().begin(), caps->metric_sources().end()),
+      ::testing::ElementsAre("analytic", "per_vertex", "from_field", "from_fields"));
+  EXPECT_EQ(caps->transfer_modes_size(), 2);
 }
 
 std::string http_get(int port, const std::string& path) {
