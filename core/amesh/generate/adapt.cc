@@ -1,6 +1,8 @@
 #include "amesh/generate/adapt.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "amesh/generate/advance.h"
 #include "amesh/generate/boundary.h"
@@ -62,6 +64,42 @@ Status validate_options(const AdaptOptions& o) {
     return invalid_argument("corner_angle_deg must be within [0, 180]");
   }
   return {};
+}
+
+// Where the mesh falls short of the metric: the edges longer than 2 (as the report measures
+// them), how many, the longest and where, so the caller can grade the metric or look there.
+void warn_long_edges(AdaptResult& result, const MetricField& field) {
+  const Mesh& m = result.mesh;
+  std::int64_t n = 0;
+  double worst = 0;
+  Vec2 at{0, 0};
+  LocateHint h;
+  gen::KeySet seen;
+  const auto edge = [&](Index a, Index b) {
+    const Index lo = std::min(a, b), hi = std::max(a, b);
+    if (!seen.insert((static_cast<std::uint64_t>(static_cast<std::uint32_t>(lo)) << 32) |
+                     static_cast<std::uint32_t>(hi)))
+      return;
+    const double l = edge_length(field, m.xy[a], m.xy[b], h, 8);
+    if (l <= 2.0) return;
+    ++n;
+    if (l > worst) {
+      worst = l;
+      at = (m.xy[a] + m.xy[b]) * 0.5;
+    }
+  };
+  for (const auto& t : m.tri)
+    for (int k = 0; k < 3; ++k) edge(t[k], t[(k + 1) % 3]);
+  for (const auto& q : m.quad)
+    for (int k = 0; k < 4; ++k) edge(q[k], q[(k + 1) % 4]);
+  if (n == 0) return;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%lld edges are longer than 2 in the metric (longest %.3g, near (%.6g, %.6g)): "
+                "the metric changes faster there than elements can follow; a gradation (e.g. "
+                "1.5) smooths it",
+                static_cast<long long>(n), worst, at.x, at.y);
+  result.warnings.emplace_back(buf);
 }
 
 }  // namespace
@@ -138,6 +176,7 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   if (options.compute_report) {
     ctx.progress("report", 0.0, result.mesh.num_vertices());
     result.report = compute_quality(result.mesh, *input.metric);
+    if (result.report.edge_length.max > 2.0) warn_long_edges(result, *input.metric);
     clock.lap("report");
   }
   result.counters = {{"generations", static_cast<double>(stats.generations)},

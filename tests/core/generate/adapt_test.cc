@@ -451,6 +451,32 @@ TEST(Adapt, ChiOnTheLShapeKeepsEdgesBelowTwo) {
   EXPECT_LE(res.report.angles.pct_gt120, 6.0);
 }
 
+// Where the metric cannot be met the result says so: how many edges are longer than 2 and
+// where the longest is. Here a band 1e-3 wide across the square with a normal size 2500x
+// smaller than outside it (a jump, no gradation): observed 21 edges above 2, the longest 20.7
+// where the band meets a side. A metric that can be met gives no warning.
+TEST(Adapt, WarnsWhereEdgesStayLongerThanTwo) {
+  auto jump = std::make_shared<test::FnField>([](Vec2 p) {
+    const Vec2 n = normalized(Vec2{-0.4, 1.0});
+    const double hn = std::abs(dot(p - Vec2{0, 0.3}, n)) < 5e-4 ? 2e-5 : 0.05;
+    const Vec2 t{-n.y, n.x};
+    return Metric2::from_sym(Sym2{n.x * n.x / (hn * hn) + t.x * t.x / 0.0025,
+                                  n.x * n.y / (hn * hn) + t.x * t.y / 0.0025,
+                                  n.y * n.y / (hn * hn) + t.y * t.y / 0.0025});
+  });
+  auto r = adapt({Domain::unit_square(), jump});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  ASSERT_GT(r->report.edge_length.max, 2.0);
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_NE(r->warnings[0].find("longer than 2 in the metric"), std::string::npos)
+      << r->warnings[0];
+  EXPECT_NE(r->warnings[0].find("near ("), std::string::npos) << r->warnings[0];
+  auto ok = adapt({Domain::unit_square(), analytic("uniform", {{"h", 0.05}})});
+  ASSERT_TRUE(ok.has_value());
+  EXPECT_LE(ok->report.edge_length.max, 2.0);
+  EXPECT_TRUE(ok->warnings.empty());
+}
+
 TEST(Adapt, Deterministic) {
   const Domain d = square_with_round_hole();
   auto f = analytic("cross", {{"scale", 0.25}});
