@@ -110,6 +110,7 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
   double t = target / std::max(1e-300, m.length(d));
   Vec2 p = s + d * t;
   const Sym2 ls = ms.log();
+  const LocateHint at_source = hint;  // the walk below starts at s again
   for (int it = 0; it < 5; ++it) {
     // The direction is that of the chord's middle (averaged with the source's): at a curved
     // feature the end point can fall outside it, where the metric says nothing about the feature.
@@ -131,6 +132,7 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
   const double tmax = 1.5 * std::max(t, t_src);
   Placement1 r;
   bool shortened = false;
+  hint = at_source;
   double ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
   r.p = s + d * ts;
   r.dir = d;

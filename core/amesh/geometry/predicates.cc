@@ -31,6 +31,18 @@ int orient2d(Vec2 a, Vec2 b, Vec2 c) {
   // Coincident points (consecutive polyline edges, a walk ending on a vertex) are exactly
   // collinear; the filters cannot certify a zero, so this skips the exact fallback.
   if (a == b || b == c || c == a) return 0;
+  // Shewchuk's stage-A filter (Robust Adaptive Floating-Point Geometric Predicates, 1997):
+  // when |det| exceeds this bound on its rounding error, its sign is the exact one. Most calls
+  // (walks far from degeneracy) end here, at a few multiplications; the rest go to CGAL's exact
+  // predicate. Tiny magnitudes, where underflow would void the bound, also go to CGAL.
+  const double detleft = (a.x - c.x) * (b.y - c.y);
+  const double detright = (a.y - c.y) * (b.x - c.x);
+  const double det = detleft - detright;
+  const double detsum = std::abs(detleft) + std::abs(detright);
+  if ((detleft > 0) != (detright > 0) && detleft != 0 && detright != 0) return det > 0 ? 1 : -1;
+  constexpr double kEps = 0x1p-53;
+  constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
+  if (detsum > 1e-280 && std::abs(det) > kErrBoundA * detsum) return det > 0 ? 1 : -1;
   return static_cast<int>(CGAL::orientation(pt(a), pt(b), pt(c)));
 }
 
