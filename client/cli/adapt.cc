@@ -36,6 +36,7 @@
 #include "amesh/server/local.h"
 #include "cli_util.h"
 #include "commands.h"
+#include "remote_options.h"
 
 namespace amesh::cli {
 namespace {
@@ -389,13 +390,7 @@ void register_adapt(CLI::App& app, Context& ctx) {
                      ->capture_default_str();
   sub->add_flag("--local", o->local, "run in this process instead of on a server")
       ->excludes(server);
-  sub->add_option("--token-file", o->conn.token_file, "file with the server's bearer token")
-      ->envname("AMESH_TOKEN_FILE");
-  sub->add_option("--tls-ca", o->conn.tls_ca, "CA certificate of the server (PEM); enables TLS");
-  sub->add_option("--tls-cert", o->conn.tls_cert, "client certificate (PEM) for mTLS");
-  sub->add_option("--tls-key", o->conn.tls_key, "client key (PEM) for mTLS");
-  sub->add_option("--tls-server-name", o->conn.tls_server_name,
-                  "name to verify in the server certificate");
+  add_connection_options(sub, o->conn);
   sub->add_option("--timeout", o->timeout, "deadline in seconds (0 = none)")
       ->check(CLI::NonNegativeNumber);
   // Inputs.

@@ -11,6 +11,7 @@
 #include "amesh/client/connection.h"
 #include "cli_util.h"
 #include "commands.h"
+#include "remote_options.h"
 
 namespace amesh::cli {
 namespace {
@@ -66,13 +67,7 @@ void register_health(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   sub->add_option("--service", o->service,
                   "service to check: \"\" (the server) or amesh.v1.MeshAdapter");
-  sub->add_option("--token-file", o->conn.token_file, "file with the server's bearer token")
-      ->envname("AMESH_TOKEN_FILE");
-  sub->add_option("--tls-ca", o->conn.tls_ca, "CA certificate of the server (PEM); enables TLS");
-  sub->add_option("--tls-cert", o->conn.tls_cert, "client certificate (PEM) for mTLS");
-  sub->add_option("--tls-key", o->conn.tls_key, "client key (PEM) for mTLS");
-  sub->add_option("--tls-server-name", o->conn.tls_server_name,
-                  "name to verify in the server certificate");
+  add_connection_options(sub, o->conn);
   sub->add_option("--timeout", o->timeout, "seconds to wait for the answer")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
