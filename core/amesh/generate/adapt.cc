@@ -77,9 +77,7 @@ void warn_long_edges(AdaptResult& result, const MetricField& field) {
   gen::KeySet seen;
   const auto edge = [&](Index a, Index b) {
     const Index lo = std::min(a, b), hi = std::max(a, b);
-    if (!seen.insert((static_cast<std::uint64_t>(static_cast<std::uint32_t>(lo)) << 32) |
-                     static_cast<std::uint32_t>(hi)))
-      return;
+    if (!seen.insert(gen::edge_key(lo, hi))) return;
     const double l = edge_length(field, m.xy[a], m.xy[b], h, 8);
     if (l <= 2.0) return;
     ++n;

@@ -21,11 +21,6 @@ constexpr double kQuickClose =
     0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
 
-std::uint64_t dkey(Index a, Index b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 bool triangle_large(const Tri& tri, Index t) {
   const auto& v = tri.v[t];
   for (int j = 0; j < 3; ++j) {
@@ -256,7 +251,7 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used
       for (int j = 0; j < 3; ++j) {
         if (l[j] < kFrontMin || l[j] > kFrontMax) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
-        if (!used.insert(dkey(a, b))) continue;
+        if (!used.insert(edge_key(a, b))) continue;
         front.push_back({a, b, t});
       }
     }
@@ -277,7 +272,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
     for (int j = 0; j < 3; ++j) {
       if (!tri.constrained(t, j)) continue;
       const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
-      used.insert(dkey(a, b));
+      used.insert(edge_key(a, b));
       if (!seeds && triangle_large(tri, t)) front.push_back({a, b, t});
     }
   }
@@ -444,7 +439,8 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     longs.clear();
     const bool partial = pass > 0;
     if (partial) {
-      in_cand.assign(static_cast<std::size_t>(tri.num_tri_slots()), 0);
+      for (Index t : cand) in_cand[static_cast<std::size_t>(t)] = 0;  // only what was set
+      in_cand.resize(static_cast<std::size_t>(tri.num_tri_slots()), 0);
       cand.clear();
       const auto add = [&](Index t) {
         if (t != kNone && tri.alive[t] && !in_cand[static_cast<std::size_t>(t)]) {
@@ -477,7 +473,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         if (!measure && !vertex_edge_longer(tri, a, b, kFillSplit)) continue;
         double l = vertex_edge_length(tri, a, b);
         if (measure && l > 0.6 && l <= kFillSplit &&
-            (!measured || measured->insert(dkey(std::min(a, b), std::max(a, b))))) {
+            (!measured || measured->insert(edge_key(std::min(a, b), std::max(a, b))))) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
           l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4));

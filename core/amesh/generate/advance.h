@@ -39,6 +39,12 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
 // Splits edges longer than ~1.45 in the metric at their metric midpoint (vertex metrics, and on
 // the first pass, when measure_hidden, a quadrature of the field for edges near unit so that a
 // fine zone between vertices is found); appends the new vertices to *inserted when given.
+// Key of the directed edge a -> b (use (min, max) for an undirected one).
+inline std::uint64_t edge_key(Index a, Index b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
 // A set of 64-bit keys (edge keys) with open addressing: no allocation per key, unlike
 // std::unordered_set, whose nodes made the front bookkeeping slower per vertex as meshes grew.
 class KeySet {
