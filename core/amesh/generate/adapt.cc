@@ -157,6 +157,9 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   clock.lap("fill");
   stats.flips += gen::reconnect_all(tri, 8);
   stats.flips += gen::flip_long_edges(tri, ctx, 4);
+  if (gen::repair_long_edges(tri, ctx, stats, &measured, 4) > 0) {
+    stats.flips += gen::flip_long_edges(tri, ctx, 4);
+  }
   clock.lap("reconnect");
   if (options.smoothing) {
     ctx.progress("smooth", 0.0, tri.num_vertices());

@@ -562,3 +562,77 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
 }
 
 }  // namespace amesh::gen
+
+namespace amesh::gen {
+
+int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
+                      int max_rounds) {
+  constexpr double kRepair = 1.9;  // below the report's 2.0, with room for its rounding
+  Inserter ins(tri, ctx, stats);
+  struct Long {
+    double len;
+    Index a, b;
+  };
+  std::vector<Long> longs;
+  std::vector<Index> ring;
+  int added = 0;
+  for (int round = 0; round < max_rounds; ++round) {
+    longs.clear();
+    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+      if (!tri.alive[t]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri.nbr[t][j];
+        if (tri.constrained(t, j) || (u != kNone && u < t)) continue;
+        const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+        // Measured as the report measures (8-point quadrature of the field): the edges the
+        // vertex metrics call long, and those near unit that no earlier pass has measured.
+        if (!vertex_edge_longer(tri, a, b, 1.2)) {
+          if (!vertex_edge_longer(tri, a, b, 0.8)) continue;
+          if (measured && measured->contains(edge_key(std::min(a, b), std::max(a, b)))) continue;
+        }
+        LocateHint h = tri.hint[a];
+        // Two points first: an edge that far below the threshold there is not measured again.
+        if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 2) < 0.8 * kRepair) continue;
+        const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
+        if (l > kRepair) longs.push_back({l, a, b});
+      }
+    }
+    if (longs.empty()) break;
+    std::stable_sort(longs.begin(), longs.end(),
+                     [](const Long& x, const Long& y) { return x.len > y.len; });
+    int round_added = 0;
+    for (const Long& e : longs) {
+      if (tri.num_vertices() >= ctx.options().max_vertices || ctx.cancelled(256)) return added;
+      ring.clear();
+      tri.ring(e.a, ring);
+      Index t = kNone;
+      for (Index r : ring) {
+        if (tri.edge_index(r, e.a, e.b) >= 0) {
+          t = r;
+          break;
+        }
+      }
+      if (t == kNone) continue;  // gone after earlier splits
+      // The point at half the edge's field length, else at a third from either end; closer to
+      // other vertices than the fill allows, since a long edge is the worse defect.
+      const Vec2 pa = tri.xy[e.a], d = tri.xy[e.b] - tri.xy[e.a];
+      Index x = kNone;
+      for (double f : {0.5, 1.0 / 3.0, 2.0 / 3.0}) {
+        LocateHint h = tri.hint[e.a];
+        bool sh = false;
+        const double s = step_for_length(ctx, pa, d, 1.0, f * e.len, h, &sh);
+        x = ins.try_insert(pa + d * (sh ? s : f), t, tri.hint[e.a], 0.35);
+        if (x != kNone) break;
+      }
+      if (x != kNone) {
+        ++round_added;
+        ++stats.fill_inserted;
+      }
+    }
+    added += round_added;
+    if (round_added == 0) break;
+  }
+  return added;
+}
+
+}  // namespace amesh::gen

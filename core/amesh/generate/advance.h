@@ -100,6 +100,13 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
 // sweep, which would undo it. Returns the flips.
 int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps);
 
+// Last pass for the edges the report would call long (8-point quadrature of the field above
+// ~1.9): splits each at its field midpoint (or a third from either end), with a looser closeness
+// limit than the fill's, in up to max_rounds rounds. Measures the edges whose vertex metrics say
+// longer than 1.2, and those above 0.8 not in `measured` (when given). Returns the vertices added.
+int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
+                      int max_rounds);
+
 // Metric length of the edge (a, b) from the vertex metrics (geometric law, paper eq. 6).
 inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
   return edge_length_geometric(tri.xy[b] - tri.xy[a], tri.met[a], tri.met[b]);

@@ -451,6 +451,40 @@ TEST(Adapt, ChiOnTheLShapeKeepsEdgesBelowTwo) {
   EXPECT_LE(res.report.angles.pct_gt120, 6.0);
 }
 
+// A wavy layer y = 0.5 + 0.1 sin 6x (normal size 5e-4 growing by 0.2 per unit distance, 0.05
+// along) on a square with two holes. Observed before the last pass that splits the edges the
+// report measures above 1.9: max 2.27 with the layer's normal as the metric's eigenvector, 3.15
+// with the eigenvectors left on the axes (a metric no aligned edge can follow across the
+// slope); after: 1.90 and 1.92.
+TEST(Adapt, WavyLayerBetweenTwoHolesKeepsEdgesBelowTwo) {
+  for (bool follow : {true, false}) {
+    const std::string name = follow ? "wavy_normal" : "wavy_axes";
+    auto f = std::make_shared<test::FnField>([follow](Vec2 p) {
+      const double dd = std::abs(p.y - 0.5 - 0.1 * std::sin(6 * p.x));
+      const double hn = std::min(0.05, 5e-4 + 0.2 * dd);
+      const Vec2 n = follow ? normalized(Vec2{-0.6 * std::cos(6 * p.x), 1.0}) : Vec2{0, 1};
+      const Vec2 t{-n.y, n.x};
+      return Metric2::from_sym(Sym2{n.x * n.x / (hn * hn) + t.x * t.x / 0.0025,
+                                    n.x * n.y / (hn * hn) + t.x * t.y / 0.0025,
+                                    n.y * n.y / (hn * hn) + t.y * t.y / 0.0025});
+    });
+    Domain d = Domain::unit_square();
+    for (auto [c, r] : {std::pair{Vec2{0.25, 0.3}, 0.08}, std::pair{Vec2{0.7, 0.7}, 0.12}}) {
+      BoundaryLoop hole;
+      for (int i = 0; i < 48; ++i) {
+        const double a = -2 * kPi * i / 48;
+        hole.points.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+      }
+      hole.corner.assign(48, true);
+      d.loops.push_back(hole);
+    }
+    AdaptResult res;
+    check_adapt(name, d, f, 75, {}, &res, 75);
+    EXPECT_LE(res.report.edge_length.max, 2.0) << name;
+    EXPECT_TRUE(res.warnings.empty()) << name;
+  }
+}
+
 // Where the metric cannot be met the result says so: how many edges are longer than 2 and
 // where the longest is. Here a band 1e-3 wide across the square with a normal size 2500x
 // smaller than outside it (a jump, no gradation): observed 21 edges above 2, the longest 20.7
