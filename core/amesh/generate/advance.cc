@@ -186,21 +186,37 @@ class Inserter {
   }
 
  private:
-  // Any vertex of the triangles within two steps of t closer than `limit` in the metric, or a
-  // constrained edge closer than kEdgeClose.
+  // Any vertex closer than `limit` in the metric, or a constrained edge closer than kEdgeClose:
+  // those of the triangles that meet p's metric ball of 1.5 limit (a flood across the edges that
+  // ball crosses, from t0 and its neighbours; at most kMaxVisit triangles). A fixed number of
+  // steps from t0 missed vertices when p fell into a long triangle not yet refined: columns of
+  // near-duplicate vertices 0.01 apart in the metric.
   bool too_near(Vec2 p, const Metric2& mp, Index t0, double limit) {
+    constexpr std::size_t kMaxVisit = 512;
+    const double reach = std::max(1.5 * limit, kEdgeClose);
+    if (mark_.size() < static_cast<std::size_t>(tri_.num_tri_slots())) {
+      mark_.resize(static_cast<std::size_t>(tri_.num_tri_slots()), 0);
+    }
+    if (++stamp_ == 0) {  // wrapped: clear the marks
+      std::fill(mark_.begin(), mark_.end(), 0);
+      stamp_ = 1;
+    }
     visited_.clear();
-    visited_.push_back(t0);
-    std::size_t begin = 0;
-    for (int depth = 0; depth < 2; ++depth) {
-      const std::size_t end = visited_.size();
-      for (std::size_t i = begin; i < end; ++i) {
-        for (Index u : tri_.nbr[visited_[i]]) {
-          if (u != kNone && std::find(visited_.begin(), visited_.end(), u) == visited_.end())
-            visited_.push_back(u);
-        }
+    const auto visit = [&](Index t) {
+      if (t == kNone || mark_[static_cast<std::size_t>(t)] == stamp_) return;
+      mark_[static_cast<std::size_t>(t)] = stamp_;
+      visited_.push_back(t);
+    };
+    visit(t0);
+    for (Index u : tri_.nbr[t0]) visit(u);
+    for (std::size_t i = 0; i < visited_.size() && visited_.size() < kMaxVisit; ++i) {
+      const Index t = visited_[i];
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri_.nbr[t][j];
+        if (u == kNone || mark_[static_cast<std::size_t>(u)] == stamp_) continue;
+        const Vec2 a = tri_.xy[tri_.v[t][next3(j)]], b = tri_.xy[tri_.v[t][prev3(j)]];
+        if (segment_distance(mp, p, a, b) < reach) visit(u);
       }
-      begin = end;
     }
     for (Index t : visited_) {
       const auto& v = tri_.v[t];
@@ -210,12 +226,8 @@ class Inserter {
         const double l = 0.5 * (mp.length(e) + tri_.met[x].length(e));
         if (l < limit) return true;
         if (tri_.constrained(t, j)) {
-          // Distance from p to the segment, in the metric at p.
           const Vec2 a = tri_.xy[v[next3(j)]], b = tri_.xy[v[prev3(j)]];
-          const Vec2 ab = b - a;
-          const double len2 = mp.length2(ab);
-          const double s = len2 > 0 ? std::clamp(mp.dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-          if (mp.length(p - (a + ab * s)) < kEdgeClose) return true;
+          if (segment_distance(mp, p, a, b) < kEdgeClose) return true;
         }
       }
     }
@@ -226,7 +238,17 @@ class Inserter {
   Context& ctx_;
   AdvanceStats& stats_;
   std::vector<std::pair<Index, int>> stack_;
+  // Distance from p to the segment [a, b], in the metric m.
+  static double segment_distance(const Metric2& m, Vec2 p, Vec2 a, Vec2 b) {
+    const Vec2 ab = b - a;
+    const double len2 = m.length2(ab);
+    const double s = len2 > 0 ? std::clamp(m.dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+    return m.length(p - (a + ab * s));
+  }
+
   std::vector<Index> visited_;
+  std::vector<std::uint32_t> mark_;
+  std::uint32_t stamp_ = 0;
 };
 
 struct FrontEdge {
@@ -258,6 +280,48 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used
   }
 }
 
+// The pending front by level of the step it asks for: the metric size along the edge's normal
+// (the finer of its two vertices), in 1/kLevelsPerOctave octaves. Each generation advances the
+// finest level present, so a front that has entered a fine zone crosses it before a coarser
+// front moves on, and fronts meet where the steps are coarse (as AFLR takes the smallest faces
+// first). Across a shock or a tanh layer the rows then come from one side; generation by
+// generation from every side instead, two fronts met in the layer's middle with their columns
+// staggered: a seam of triangles near 180 degrees (diag: 2.2% of angles above 120 before, 0.2%).
+class FrontQueue {
+ public:
+  void push(const Tri& tri, const FrontEdge& f) {
+    const Vec2 n = normalized(perp(tri.xy[f.b] - tri.xy[f.a]));
+    const double l2 = std::max(tri.met[f.a].length2(n), tri.met[f.b].length2(n));
+    // h = l2^-1/2, log2 h = -0.5 log2 l2
+    const double level = std::floor(-0.5 * std::log2(std::max(l2, 1e-300)) * kLevelsPerOctave);
+    const int i = static_cast<int>(std::clamp(level, -kOffset + 0.0, kOffset - 1.0)) + kOffset;
+    buckets_[static_cast<std::size_t>(i)].push_back(f);
+    ++size_;
+    first_ = std::min(first_, static_cast<std::size_t>(i));
+  }
+  bool empty() const { return size_ == 0; }
+  // Moves the finest non-empty level into *out (empty when the queue is). Only that level: a
+  // window of the levels up to an octave above it moved the fronts more in step and brought
+  // the seams back (diag: 0.2% of angles above 120 degrees with none, 0.8% with a quarter
+  // octave, 2.0% with an octave).
+  void pop_finest(std::vector<FrontEdge>* out) {
+    out->clear();
+    for (; first_ < buckets_.size(); ++first_) {
+      if (buckets_[first_].empty()) continue;
+      out->swap(buckets_[first_]);
+      size_ -= out->size();
+      return;
+    }
+  }
+
+ private:
+  static constexpr double kLevelsPerOctave = 16;
+  static constexpr int kOffset = 16 * 64;  // sizes from 2^-64 to 2^64
+  std::vector<std::vector<FrontEdge>> buckets_ = std::vector<std::vector<FrontEdge>>(2 * kOffset);
+  std::size_t size_ = 0;
+  std::size_t first_ = 2 * kOffset;
+};
+
 }  // namespace
 
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vector<Index>* seeds) {
@@ -277,6 +341,9 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
     }
   }
   if (seeds) collect_front(tri, *seeds, used, front, ring);
+  FrontQueue queue;
+  for (const FrontEdge& f : front) queue.push(tri, f);
+  queue.pop_finest(&front);
   Inserter ins(tri, ctx, stats);
   std::vector<Candidate> cands;
   struct Request {
@@ -415,7 +482,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
     }
     next_front.clear();
     collect_front(tri, fresh, used, next_front, ring);
-    front.swap(next_front);
+    for (const FrontEdge& f : next_front) queue.push(tri, f);
+    queue.pop_finest(&front);
     ctx.progress("insert", 0.0, tri.num_vertices());
   }
   return {};

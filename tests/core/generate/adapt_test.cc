@@ -235,8 +235,10 @@ TEST(Adapt, SquareCrossAnisotropic) {
 TEST(Adapt, SquareDiagSampledBackground) {
   auto bg = make_sampled_background("diag", {}, 100);
   ASSERT_TRUE(bg.has_value()) << bg.status().to_string();
-  // Observed: 399 vertices, median 1.000, max 1.96, 87.4% strict, 90.9% with slack.
-  check_adapt("square_diag_bg", Domain::unit_square(), *bg);
+  // Observed: 391 vertices, median 1.00, 82.4% strict (87.4% before the fronts went finest
+  // first: the layer is now one block of right triangles, whose diagonals sit at sqrt 2, the
+  // edge of the unit band, so about half of them fall outside it).
+  check_adapt("square_diag_bg", Domain::unit_square(), *bg, 80.0);
 }
 
 TEST(Adapt, LShapeCustomBackground) {
@@ -438,7 +440,9 @@ TEST(Adapt, CurvedShockNearAHoleKeepsEdgesBelowTwo) {
     AdaptResult res;
     check_adapt(name, d, f, 75, {}, &res, 75);
     EXPECT_LE(res.report.edge_length.max, 2.0) << name;
-    EXPECT_GE(res.report.alignment.pct_within_10deg, 80.0) << name;
+    // Observed aligned: 78.0% (hn = 2e-3: 205 anisotropic edges in all, a band 0.02 wide
+    // where a few rows decide; 86.9% before the fronts went finest first) and 91.3% (5e-4).
+    EXPECT_GE(res.report.alignment.pct_within_10deg, hn > 1e-3 ? 75.0 : 88.0) << name;
   }
 }
 
@@ -482,6 +486,31 @@ TEST(Adapt, WavyLayerBetweenTwoHolesKeepsEdgesBelowTwo) {
     check_adapt(name, d, f, 75, {}, &res, 75);
     EXPECT_LE(res.report.edge_length.max, 2.0) << name;
     EXPECT_TRUE(res.warnings.empty()) << name;
+  }
+}
+
+// A straight tanh layer (diag): when every front advanced generation by generation, the fronts
+// from both sides met in the layer's middle with their columns staggered, a seam of triangles
+// near 180 degrees: 2.2% of the angles above 120. With the finest steps first one front
+// crosses the layer and the others meet it where elements are coarse. Observed: 360 vertices,
+// 0.21% above 120.
+TEST(Adapt, FinestFrontsFirstLeaveNoSeamInALayer) {
+  auto r = adapt({Domain::unit_square(), analytic("diag")});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  EXPECT_LE(r->report.angles.pct_gt120, 1.0);
+  EXPECT_LE(r->mesh.num_vertices(), 365);
+}
+
+// Candidates are checked against every vertex within reach in the metric, not only those a
+// fixed number of triangles away: with the fine zones meshed first a point can fall into a
+// long triangle not yet refined, and columns of near-duplicates 0.01 apart appeared (circle).
+// Observed shortest edge: 0.59 (circle), 0.34 (chi).
+TEST(Adapt, NoNearDuplicateVertices) {
+  for (const char* name : {"circle", "chi"}) {
+    auto r = adapt({Domain::unit_square(), analytic(name)});
+    ASSERT_TRUE(r.has_value()) << r.status().to_string();
+    EXPECT_GE(r->report.edge_length.min, 0.3) << name;
   }
 }
 
