@@ -280,6 +280,28 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used
   }
 }
 
+// The directions already placed from each vertex (up to two; more are not remembered).
+class PlacedDirections {
+ public:
+  // False when a direction within `same` (cosine) of d was placed from x before; otherwise
+  // remembers d and returns true.
+  bool seen_or_add(Index x, Vec2 d, double same) {
+    const auto i = static_cast<std::size_t>(x);
+    if (i >= n_.size()) {
+      n_.resize(i + 1 + i / 2, 0);
+      d_.resize(n_.size());
+    }
+    for (int k = 0; k < n_[i]; ++k)
+      if (dot(d_[i][static_cast<std::size_t>(k)], d) > same) return false;
+    if (n_[i] < 2) d_[i][n_[i]++] = d;
+    return true;
+  }
+
+ private:
+  std::vector<std::uint8_t> n_;
+  std::vector<std::array<Vec2, 2>> d_;
+};
+
 // The pending front by level of the step it asks for: the metric size along the edge's normal
 // (the finer of its two vertices), in 1/kLevelsPerOctave octaves. Each generation advances the
 // finest level present, so a front that has entered a fine zone crosses it before a coarser
@@ -353,6 +375,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   };
   std::vector<Request> requests;
   std::vector<Index> fresh;
+  PlacedDirections dirs;
   while (!front.empty()) {
     ++stats.generations;
     if (ctx.cancelled(1)) return cancelled("cancelled while advancing the front");
@@ -417,6 +440,11 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
               ++stats.rejected_close;
               continue;
             }
+            // The two front edges at a vertex are often at different levels, so in different
+            // generations: a second placement in a direction already taken from this vertex
+            // would land on the point the first made (or be refused as the first was).
+            if (!dirs.seen_or_add(src, opt.aligned ? d0 : nn, opt.aligned ? 0.999 : kSameNormal))
+              continue;
           }
           LocateHint h = tri.hint[src];
           Placement1 pl =

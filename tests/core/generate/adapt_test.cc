@@ -723,7 +723,8 @@ TEST(Adapt, QuadDominantCross) {
 }
 
 // Issue 3: quad-dominant chi with >= 70% of the area in quads, every quad convex. Observed:
-// 74.4% (61.0% when only pairs across the longest edge of both triangles were merged).
+// 78.5% with metric corners within 45 degrees of right (67.3% within 35; 61.0% when only pairs
+// across the longest edge of both triangles were merged).
 TEST(Adapt, QuadDominantChiCoversMostOfTheArea) {
   AdaptOptions opt;
   opt.quad_dominant = true;
