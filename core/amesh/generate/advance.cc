@@ -670,16 +670,38 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
     Index a, b;
   };
   std::vector<Long> longs;
-  std::vector<Index> ring;
+  std::vector<Index> ring, fresh, cand;
   int added = 0;
   for (int round = 0; round < max_rounds; ++round) {
     longs.clear();
-    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+    // After the first round only the edges near the points just inserted can have changed.
+    cand.clear();
+    if (round == 0) {
+      for (Index t = 0; t < tri.num_tri_slots(); ++t) cand.push_back(t);
+    } else {
+      for (Index x : fresh) {
+        ring.clear();
+        tri.ring(x, ring);
+        for (Index t : ring) {
+          cand.push_back(t);
+          for (Index u : tri.nbr[t])
+            if (u != kNone) cand.push_back(u);
+        }
+      }
+      std::sort(cand.begin(), cand.end());
+      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+    }
+    fresh.clear();
+    KeySet seen;
+    for (Index t : cand) {
       if (!tri.alive[t]) continue;
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];
-        if (tri.constrained(t, j) || (u != kNone && u < t)) continue;
+        if (tri.constrained(t, j)) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+        if (round == 0 ? (u != kNone && u < t)
+                       : !seen.insert(edge_key(std::min(a, b), std::max(a, b))))
+          continue;
         // Measured as the report measures (8-point quadrature of the field): the edges the
         // vertex metrics call long, and those near unit that no earlier pass has measured.
         if (!vertex_edge_longer(tri, a, b, 1.2)) {
@@ -721,6 +743,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         if (x != kNone) break;
       }
       if (x != kNone) {
+        fresh.push_back(x);
         ++round_added;
         ++stats.fill_inserted;
       }
