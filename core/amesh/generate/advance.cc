@@ -263,16 +263,12 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used
     ring.clear();
     tri.ring(x, ring);
     for (Index t : ring) {
-      double l[3];
-      bool large = false;
+      // The comparisons mostly without the logarithm (vertex_edge_longer).
+      if (!triangle_large(tri, t)) continue;
       for (int j = 0; j < 3; ++j) {
-        l[j] = vertex_edge_length(tri, tri.v[t][next3(j)], tri.v[t][prev3(j)]);
-        large = large || l[j] > kLarge;
-      }
-      if (!large) continue;
-      for (int j = 0; j < 3; ++j) {
-        if (l[j] < kFrontMin || l[j] > kFrontMax) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+        if (vertex_edge_longer(tri, a, b, kFrontMax) || !vertex_edge_longer(tri, a, b, kFrontMin))
+          continue;
         if (!used.insert(edge_key(a, b))) continue;
         front.push_back({a, b, t});
       }
