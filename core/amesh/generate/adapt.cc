@@ -186,6 +186,7 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
                      {"rejected_close", static_cast<double>(stats.rejected_close)},
                      {"rejected_outside", static_cast<double>(stats.rejected_outside)},
                      {"fill_inserted", static_cast<double>(stats.fill_inserted)},
+                     {"merged", static_cast<double>(stats.merged)},
                      {"flips", static_cast<double>(stats.flips)}};
   result.report.timings = result.timings;
   return result;

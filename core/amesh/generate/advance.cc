@@ -142,7 +142,10 @@ class Inserter {
   Inserter(Tri& tri, Context& ctx, AdvanceStats& stats) : tri_(tri), ctx_(ctx), stats_(stats) {}
 
   // Tries to insert p (walk from start triangle). Returns the new vertex or kNone.
-  Index try_insert(Vec2 p, Index start, LocateHint hint_seed, double too_close) {
+  // Closer than `too_close` to a vertex, or than `edge_close` to a boundary edge (in the metric)
+  // is refused.
+  Index try_insert(Vec2 p, Index start, LocateHint hint_seed, double too_close,
+                   double edge_close = kEdgeClose) {
     if (!is_finite(p)) return kNone;
     WalkResult w = tri_.walk(start, p, 1 << 16);
     if (w.kind == WalkResult::kBlocked || w.kind == WalkResult::kFailed ||
@@ -156,7 +159,7 @@ class Inserter {
     }
     LocateHint h = hint_seed;
     const Metric2 mp = ctx_.metric(p, h);
-    if (too_near(p, mp, w.tri, too_close)) {
+    if (too_near(p, mp, w.tri, too_close, edge_close)) {
       ++stats_.rejected_close;
       return kNone;
     }
@@ -185,15 +188,51 @@ class Inserter {
     return too_near(p, m, w.tri, limit);
   }
 
+  // The vertex the last refused candidate was too close to (kNone: a boundary edge, or the
+  // walk, refused it).
+  Index last_near() const { return last_near_; }
+
+  // Moves the interior vertex x to q when every triangle around it stays positive and q is
+  // not too close to a boundary edge there; then reconnects around it.
+  bool try_move(Index x, Vec2 q) {
+    if (!is_finite(q) || (tri_.vflag[x] & (kVBoundary | kVCorner | kVBox))) return false;
+    ring_.clear();
+    tri_.ring(x, ring_);
+    if (ring_.size() < 3) return false;
+    LocateHint h = tri_.hint[x];
+    const Metric2 mq = ctx_.metric(q, h);
+    for (Index t : ring_) {
+      const int i = tri_.vertex_index(t, x);
+      const Vec2 a = tri_.xy[tri_.v[t][next3(i)]], b = tri_.xy[tri_.v[t][prev3(i)]];
+      if (geometry::orient2d(q, a, b) <= 0) return false;
+      if (tri_.constrained(t, i) && segment_distance(mq, q, a, b) < kEdgeClose) return false;
+      // Not closer to a neighbour than a merged pair may be. (Edges made longer are left to
+      // the fill: bounding them too refused most merges, and mirror images were decided by
+      // the vertex numbering again: 32% of the cross's vertices mirrored, 98% without.)
+      const Index y = tri_.v[t][next3(i)];
+      const Vec2 e = tri_.xy[y] - q;
+      if (0.5 * (mq.length(e) + tri_.met[y].length(e)) < kMerge) return false;
+    }
+    tri_.xy[x] = q;
+    tri_.met[x] = mq;
+    tri_.lm[x] = mq.log();
+    tri_.hint[x] = h;
+    stack_.clear();
+    for (Index t : ring_)
+      for (int j = 0; j < 3; ++j) stack_.push_back({t, j});
+    stats_.flips += reconnect_from(tri_, stack_, 256);
+    return true;
+  }
+
  private:
   // Any vertex closer than `limit` in the metric, or a constrained edge closer than kEdgeClose:
   // those of the triangles that meet p's metric ball of 1.5 limit (a flood across the edges that
   // ball crosses, from t0 and its neighbours; at most kMaxVisit triangles). A fixed number of
   // steps from t0 missed vertices when p fell into a long triangle not yet refined: columns of
   // near-duplicate vertices 0.01 apart in the metric.
-  bool too_near(Vec2 p, const Metric2& mp, Index t0, double limit) {
+  bool too_near(Vec2 p, const Metric2& mp, Index t0, double limit, double edge_close = kEdgeClose) {
     constexpr std::size_t kMaxVisit = 512;
-    const double reach = std::max(1.5 * limit, kEdgeClose);
+    const double reach = std::max(1.5 * limit, edge_close);
     if (mark_.size() < static_cast<std::size_t>(tri_.num_tri_slots())) {
       mark_.resize(static_cast<std::size_t>(tri_.num_tri_slots()), 0);
     }
@@ -224,10 +263,16 @@ class Inserter {
         const Index x = v[j];
         const Vec2 e = tri_.xy[x] - p;
         const double l = 0.5 * (mp.length(e) + tri_.met[x].length(e));
-        if (l < limit) return true;
+        if (l < limit) {
+          last_near_ = x;
+          return true;
+        }
         if (tri_.constrained(t, j)) {
           const Vec2 a = tri_.xy[v[next3(j)]], b = tri_.xy[v[prev3(j)]];
-          if (segment_distance(mp, p, a, b) < kEdgeClose) return true;
+          if (segment_distance(mp, p, a, b) < edge_close) {
+            last_near_ = kNone;
+            return true;
+          }
         }
       }
     }
@@ -237,7 +282,9 @@ class Inserter {
   Tri& tri_;
   Context& ctx_;
   AdvanceStats& stats_;
+  Index last_near_ = kNone;
   std::vector<std::pair<Index, int>> stack_;
+  std::vector<Index> ring_;
   // Distance from p to the segment [a, b], in the metric m.
   static double segment_distance(const Metric2& m, Vec2 p, Vec2 a, Vec2 b) {
     const Vec2 ab = b - a;
@@ -372,6 +419,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   std::vector<Request> requests;
   std::vector<Index> fresh;
   PlacedDirections dirs;
+  std::vector<std::pair<std::int64_t, Index>> born;  // generation and source of each vertex
   while (!front.empty()) {
     ++stats.generations;
     if (ctx.cancelled(1)) return cancelled("cancelled while advancing the front");
@@ -502,6 +550,18 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       if (x != kNone) {
         fresh.push_back(x);
         ++stats.inserted;
+        if (static_cast<std::size_t>(x) >= born.size()) born.resize(2 * x + 16, {-1, kNone});
+        born[static_cast<std::size_t>(x)] = {stats.generations, c.source};
+      } else if (c.source != kNone) {
+        // Too close to a point of this generation from another vertex: both become their
+        // midpoint, whichever came first (so mirror images of a symmetric input are merged
+        // alike, not decided by the order of the vertex numbers).
+        const Index y = ins.last_near();
+        if (y != kNone && static_cast<std::size_t>(y) < born.size() &&
+            born[static_cast<std::size_t>(y)].first == stats.generations &&
+            born[static_cast<std::size_t>(y)].second != c.source) {
+          if (ins.try_move(y, (tri.xy[y] + c.p) * 0.5)) ++stats.merged;
+        }
       }
     }
     next_front.clear();
@@ -527,6 +587,12 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
   // edges were tried and refused, and would be again. Keeps the fill linear in the mesh size.
   std::vector<Index> fresh, cand;
   std::vector<char> in_cand;
+  struct Centre {
+    double len;
+    Vec2 p;
+    Index near;  // a vertex of its triangle
+  };
+  std::vector<Centre> centres;
   for (int pass = 0; pass < 32; ++pass) {
     longs.clear();
     const bool partial = pass > 0;
@@ -551,10 +617,28 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
       std::sort(cand.begin(), cand.end());  // the full pass's order
     }
     fresh.clear();
+    centres.clear();
     const Index n_scan = partial ? static_cast<Index>(cand.size()) : tri.num_tri_slots();
     for (Index it = 0; it < n_scan; ++it) {
       const Index t = partial ? cand[static_cast<std::size_t>(it)] : it;
       if (!tri.alive[t]) continue;
+      if (measure_hidden && pass == 0) {
+        // A fine zone inside the triangle that its edges' quadrature misses (a spot smaller
+        // than the coarse size between the edges): the metric at the centroid makes the
+        // triangle long where the vertex metrics do not. The centroid is then a seed in it.
+        const auto& v = tri.v[t];
+        const Vec2 c = (tri.xy[v[0]] + tri.xy[v[1]] + tri.xy[v[2]]) * (1.0 / 3.0);
+        LocateHint h = tri.hint[v[0]];
+        const Metric2 mc = ctx.metric(c, h);
+        double worst = 0;
+        for (int j = 0; j < 3; ++j) {
+          const Index a = v[next3(j)], b = v[prev3(j)];
+          const double lc = mc.length(tri.xy[b] - tri.xy[a]);
+          if (lc > kFillSplit && lc > 1.5 * vertex_edge_length(tri, a, b))
+            worst = std::max(worst, lc);
+        }
+        if (worst > 0) centres.push_back({worst, c, v[0]});
+      }
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];
         if (tri.constrained(t, j)) continue;
@@ -573,10 +657,21 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         if (l > kFillSplit) longs.push_back({l, a, b});
       }
     }
-    if (longs.empty()) break;
+    if (longs.empty() && centres.empty()) break;
     std::stable_sort(longs.begin(), longs.end(),
                      [](const Long& x, const Long& y) { return x.len > y.len; });
     std::int64_t added = 0;
+    std::stable_sort(centres.begin(), centres.end(),
+                     [](const Centre& x, const Centre& y) { return x.len > y.len; });
+    for (const Centre& c : centres) {
+      const Index x = ins.try_insert(c.p, tri.vt[c.near], tri.hint[c.near], 0.6);
+      if (x != kNone) {
+        fresh.push_back(x);
+        if (inserted) inserted->push_back(x);
+        ++added;
+        ++stats.fill_inserted;
+      }
+    }
     for (const Long& e : longs) {
       if (tri.num_vertices() >= ctx.options().max_vertices) {
         return resource_exhausted("mesh reached max_vertices = " +
@@ -705,8 +800,9 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
           if (measured && measured->contains(edge_key(std::min(a, b), std::max(a, b)))) continue;
         }
         LocateHint h = tri.hint[a];
-        // Two points first: an edge that far below the threshold there is not measured again.
-        if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 2) < 0.8 * kRepair) continue;
+        // Four points first (two missed a fine zone between them): an edge that far below the
+        // threshold there is not measured again.
+        if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4) < 0.75 * kRepair) continue;
         const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
         if (l > kRepair) longs.push_back({l, a, b});
       }
@@ -735,7 +831,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         LocateHint h = tri.hint[e.a];
         bool sh = false;
         const double s = step_for_length(ctx, pa, d, 1.0, f * e.len, h, &sh);
-        x = ins.try_insert(pa + d * (sh ? s : f), t, tri.hint[e.a], 0.35);
+        x = ins.try_insert(pa + d * (sh ? s : f), t, tri.hint[e.a], 0.35, 0.25);
         if (x != kNone) break;
       }
       if (x != kNone) {

@@ -19,6 +19,7 @@ struct AdvanceStats {
   std::int64_t generations = 0;
   std::int64_t proposed = 0, inserted = 0, rejected_close = 0, rejected_outside = 0;
   std::int64_t fill_inserted = 0;
+  std::int64_t merged = 0;  // candidates merged with a point of the same generation
   std::int64_t flips = 0;
 };
 

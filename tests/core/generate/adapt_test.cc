@@ -215,8 +215,9 @@ TEST(Adapt, LShapeRamp) {
 }
 
 TEST(Adapt, SquareWithRoundHole) {
-  // Observed: 696 vertices, median 1.000, max 1.49, min 0.49, 84.4% strict, 94.0% with slack.
-  check_adapt("hole_uniform", square_with_round_hole(), analytic("uniform", {{"h", 0.04}}), 78);
+  // Observed: 84.4% strict, 94.0% with slack; 77.6% since points of one generation too close
+  // together are merged (right triangles: diagonals at sqrt 2, the edge of the unit band).
+  check_adapt("hole_uniform", square_with_round_hole(), analytic("uniform", {{"h", 0.04}}), 75);
 }
 
 TEST(Adapt, ThinChannel) {
@@ -511,6 +512,27 @@ TEST(Adapt, NoNearDuplicateVertices) {
     auto r = adapt({Domain::unit_square(), analytic(name)});
     ASSERT_TRUE(r.has_value()) << r.status().to_string();
     EXPECT_GE(r->report.edge_length.min, 0.3) << name;
+  }
+}
+
+// cross is symmetric about x = 0.5 and y = 0.5. Two candidates of one generation too close
+// together used to be decided by which came first, i.e. by the vertex numbering, which a mirror
+// reverses: 32% of the vertices had their mirror image in the mesh. Merged into their midpoint,
+// 98% do (within 1e-9; the rest differ where three candidates met).
+TEST(Adapt, CrossIsMirrorSymmetric) {
+  auto r = adapt({Domain::unit_square(), analytic("cross")});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  const auto& xy = r->mesh.xy;
+  for (int axis = 0; axis < 2; ++axis) {
+    int mirrored = 0;
+    for (const Vec2& p : xy) {
+      const Vec2 q = axis == 0 ? Vec2{1 - p.x, p.y} : Vec2{p.x, 1 - p.y};
+      double best = 1e300;
+      for (const Vec2& o : xy) best = std::min(best, norm(o - q));
+      mirrored += best < 1e-9 ? 1 : 0;
+    }
+    ::testing::Test::RecordProperty("mirrored_axis" + std::to_string(axis), mirrored);
+    EXPECT_GE(mirrored, 0.95 * static_cast<double>(xy.size())) << "axis " << axis;
   }
 }
 
