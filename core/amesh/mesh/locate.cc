@@ -55,6 +55,28 @@ Location inside_location(const Mesh& m, Index t, Vec2 p) {
   return loc;
 }
 
+// inside_location() for p known strictly inside t (no orientation is 0): the same figures
+// without the three orientations that only zero the weights of edges through p.
+Location strict_location(const Mesh& m, Index t, Vec2 p) {
+  const auto& v = m.tri[t];
+  const Vec2 a = m.xy[v[0]];
+  const Vec2 b = m.xy[v[1]];
+  const Vec2 c = m.xy[v[2]];
+  double w[3] = {cross(b - p, c - p), cross(c - p, a - p), cross(a - p, b - p)};
+  for (double& x : w) x = std::max(0.0, x);
+  const double s = w[0] + w[1] + w[2];
+  Location loc;
+  loc.triangle = t;
+  if (s > 0.0 && std::isfinite(s)) {
+    loc.bary = {w[0] / s, w[1] / s, w[2] / s};
+  } else {
+    loc.bary = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+  }
+  loc.nearest_triangle = t;
+  loc.nearest_point = p;
+  return loc;
+}
+
 // Exact scan of every triangle; then, for points outside, the nearest boundary point.
 Location scan(const Mesh& m, Vec2 p) {
   const Index nt = m.num_triangles();
@@ -134,6 +156,37 @@ bool walk(const Mesh& mesh, Vec2 p, Index hint, Location* out) {
     t = next;
   }
   return false;
+}
+
+// orient2d(a, b, c) > 0 for finite a, b, c, with orient2d's own first filter inline (the
+// exact call only where that filter cannot decide, so the answer is orient2d's).
+inline bool positive(Vec2 a, Vec2 b, Vec2 c) {
+  const double detleft = (a.x - c.x) * (b.y - c.y);
+  const double detright = (a.y - c.y) * (b.x - c.x);
+  const double det = detleft - detright;
+  const double detsum = std::abs(detleft) + std::abs(detright);
+  constexpr double kEps = 0x1p-53;
+  constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
+  if (detsum > 1e-280 && detsum <= std::numeric_limits<double>::max() &&
+      std::abs(det) > kErrBoundA * detsum) {
+    return det > 0;
+  }
+  return orient2d(a, b, c) > 0;
+}
+
+// p strictly inside triangle t (a valid index with valid vertices), by the bounding box (exact
+// comparisons) and three exact orientations.
+bool strictly_inside(const Mesh& m, Index t, Vec2 p) {
+  if (!tri_ok(m, t)) return false;
+  const auto& v = m.tri[t];
+  const Vec2 a = m.xy[v[0]], b = m.xy[v[1]], c = m.xy[v[2]];
+  // With p strictly inside the box of the three, none of them is p and all are finite.
+  if (!(p.x > std::min(a.x, std::min(b.x, c.x)) && p.x < std::max(a.x, std::max(b.x, c.x)) &&
+        p.y > std::min(a.y, std::min(b.y, c.y)) && p.y < std::max(a.y, std::max(b.y, c.y)))) {
+    return false;
+  }
+  return is_finite(a) && is_finite(b) && is_finite(c) && positive(b, c, p) && positive(c, a, p) &&
+         positive(a, b, p);
 }
 
 bool has_walk_adjacency(const Mesh& mesh) {
@@ -264,10 +317,22 @@ Location Locator::locate(const Mesh& mesh, Vec2 p, Index hint) const {
   }
   if (!is_finite(p)) return Location{};
   Location loc;
-  if (has_walk_adjacency(mesh) && walk(mesh, p, hint, &loc)) return loc;
   int ci, cj;
   const std::size_t c = cell_of(p, ci, cj);
-  if (p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y) {
+  const bool in_box = p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y;
+  // A triangle that holds p strictly inside is the only one that holds it (in a conforming
+  // mesh), so it is also the walk's answer: the hint and the triangles of p's cell are tried
+  // first, a few tests instead of a walk of many steps. Points on an edge or a vertex, or
+  // outside, are left to the walk and the search below (which decide those ties).
+  if (in_box) {
+    if (strictly_inside(mesh, hint, p)) return strict_location(mesh, hint, p);
+    for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
+      const Index t = tri_list_[k];
+      if (t != hint && strictly_inside(mesh, t, p)) return strict_location(mesh, t, p);
+    }
+  }
+  if (has_walk_adjacency(mesh) && walk(mesh, p, hint, &loc)) return loc;
+  if (in_box) {
     for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
       const Index t = tri_list_[k];
       if (!tri_ok(mesh, t)) continue;

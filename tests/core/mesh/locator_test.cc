@@ -65,6 +65,73 @@ TEST(Locator, AgreesWithLocateInsideOutsideAndInHoles) {
   }
 }
 
+// Points strictly inside a triangle are answered from the hint or the grid cell, the others by
+// the walk: either way the answer is locate()'s bit for bit (triangle and barycentrics), which
+// keeps a background field's metric unchanged whichever path answered. Points on grid lines
+// (shared edges), at vertices and just off them exercise the ties.
+TEST(Locator, SameAnswerAsLocateBitForBitFromAnyHint) {
+  const int n = 40;
+  const Mesh m = fixtures::unit_square_grid(n);
+  const Locator g = Locator::build(m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<Index> pick(-1, m.num_triangles() - 1);
+  std::uniform_int_distribution<int> line(0, n);
+  int strict = 0;
+  for (int i = 0; i < 6000; ++i) {
+    Vec2 p{u(rng), u(rng)};
+    switch (i % 4) {
+      case 1:
+        p.x = line(rng) / static_cast<double>(n);
+        break;  // on a vertical grid line
+      case 2:
+        p = {line(rng) / static_cast<double>(n), line(rng) / static_cast<double>(n)};
+        break;
+      case 3:
+        p.y = p.x;
+        break;  // on the diagonals of one family of cells, if any
+      default:
+        break;
+    }
+    const Index hint = pick(rng);
+    const Location a = locate(m, p, hint);
+    const Location b = g.locate(m, p, hint);
+    ASSERT_EQ(a.triangle, b.triangle) << p.x << " " << p.y << " hint " << hint;
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(a.bary[k], b.bary[k]) << p.x << " " << p.y;
+    if (a.inside()) {
+      const auto& t = m.tri[a.triangle];
+      strict += geometry::point_in_triangle(m.xy[t[0]], m.xy[t[1]], m.xy[t[2]], p) ==
+                geometry::PointInTriangle::kInside;
+    }
+  }
+  EXPECT_GT(strict, 1000);  // the fast path was exercised
+  // Brute force for strictly interior points: the one triangle that holds them.
+  for (int i = 0; i < 300; ++i) {
+    const Vec2 p{u(rng), u(rng)};
+    Index found = kNone;
+    for (Index t = 0; t < m.num_triangles(); ++t) {
+      const auto& v = m.tri[t];
+      if (geometry::point_in_triangle(m.xy[v[0]], m.xy[v[1]], m.xy[v[2]], p) !=
+          geometry::PointInTriangle::kOutside) {
+        found = t;
+        break;
+      }
+    }
+    ASSERT_NE(found, kNone);
+    const Location b = g.locate(m, p, pick(rng));
+    const auto& v = m.tri[found];
+    if (geometry::point_in_triangle(m.xy[v[0]], m.xy[v[1]], m.xy[v[2]], p) ==
+        geometry::PointInTriangle::kInside) {
+      EXPECT_EQ(b.triangle, found);
+    }
+  }
+  // Outside the mesh: not inside, nearest point on the boundary.
+  const Location o = g.locate(m, {1.25, 0.5}, 0);
+  EXPECT_FALSE(o.inside());
+  EXPECT_EQ(o.nearest_point.x, 1.0);
+  EXPECT_EQ(o.nearest_point.y, 0.5);
+}
+
 TEST(Locator, WrongMeshFallsBackAndEmptyIsSafe) {
   const Mesh a = fixtures::unit_square_grid(4);
   const Mesh b = fixtures::unit_square_grid(5);
