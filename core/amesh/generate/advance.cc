@@ -234,13 +234,36 @@ struct FrontEdge {
   Index t;
 };
 
+// Triangles marked during one collect_front() call (the marks set are cleared on the next).
+struct TriMarks {
+  std::vector<char> mark;
+  std::vector<Index> set;
+  void clear() {
+    for (Index t : set) mark[static_cast<std::size_t>(t)] = 0;
+    set.clear();
+  }
+  // True when t was not marked (it is now).
+  bool insert(Index t) {
+    const std::size_t i = static_cast<std::size_t>(t);
+    if (i >= mark.size()) mark.resize(std::max(i + 1, 2 * mark.size()), 0);
+    if (mark[i]) return false;
+    mark[i] = 1;
+    set.push_back(t);
+    return true;
+  }
+};
+
 // Adds to `front` the active edges of the triangles around the vertices in `fresh`.
 void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used,
-                   std::vector<FrontEdge>& front, std::vector<Index>& ring) {
+                   std::vector<FrontEdge>& front, std::vector<Index>& ring, TriMarks& done) {
+  done.clear();
   for (Index x : fresh) {
     ring.clear();
     tri.ring(x, ring);
     for (Index t : ring) {
+      // A triangle around several fresh vertices would add nothing the second time: its edges
+      // are in `used` already.
+      if (!done.insert(t)) continue;
       double l[3];
       bool large = false;
       for (int j = 0; j < 3; ++j) {
@@ -266,6 +289,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   KeySet used;
   std::vector<FrontEdge> front, next_front;
   std::vector<Index> ring;
+  TriMarks done;
   // Initial front: the boundary edges, advancing into the domain; or the edges around seeds.
   for (Index t = 0; t < tri.num_tri_slots(); ++t) {
     if (!tri.alive[t]) continue;
@@ -276,7 +300,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       if (!seeds && triangle_large(tri, t)) front.push_back({a, b, t});
     }
   }
-  if (seeds) collect_front(tri, *seeds, used, front, ring);
+  if (seeds) collect_front(tri, *seeds, used, front, ring, done);
   Inserter ins(tri, ctx, stats);
   std::vector<Candidate> cands;
   struct Request {
@@ -414,7 +438,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       }
     }
     next_front.clear();
-    collect_front(tri, fresh, used, next_front, ring);
+    collect_front(tri, fresh, used, next_front, ring, done);
     front.swap(next_front);
     ctx.progress("insert", 0.0, tri.num_vertices());
   }
