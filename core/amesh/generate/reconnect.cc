@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace amesh::gen {
 namespace {
@@ -56,7 +57,12 @@ bool should_flip(const Tri& tri, Index t, int j) {
   return then < now - 1e-9;
 }
 
-int reconnect_from(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budget) {
+namespace {
+
+// reconnect_from(), calling on_flip(t, u) after each flip of the pair (t, u).
+template <typename OnFlip>
+int propagate(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budget,
+              const OnFlip& on_flip) {
   int flips = 0;
   while (!stack.empty() && flips < budget) {
     auto [t, j] = stack.back();
@@ -65,6 +71,7 @@ int reconnect_from(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budg
     const Index u = tri.nbr[t][j];
     tri.flip(t, j);
     ++flips;
+    on_flip(t, u);
     // t = (a, b, d), u = (d, c, a): the four outer edges of the quad.
     stack.push_back({t, 0});
     stack.push_back({t, 2});
@@ -75,23 +82,53 @@ int reconnect_from(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budg
   return flips;
 }
 
+}  // namespace
+
+int reconnect_from(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budget) {
+  return propagate(tri, stack, budget, [](Index, Index) {});
+}
+
 int reconnect_all(Tri& tri, int max_sweeps) {
   int total = 0;
   std::vector<std::pair<Index, int>> stack;
+  // should_flip(t, j) depends only on t and its neighbour across j (vertices, neighbours,
+  // refs; the vertex positions and metrics do not change here). A triangle whose edges all
+  // answered no, and which has not changed since, nor have those neighbours, answers no again:
+  // later sweeps skip it. Time is counted in flips; a flip of (t, u) changes t, u and the two
+  // outer neighbours it relinks (now nbr[t][0] and nbr[u][0]).
+  const Index nt = tri.num_tri_slots();
+  std::vector<std::uint32_t> changed(static_cast<std::size_t>(nt), 0);
+  std::vector<std::uint32_t> checked(static_cast<std::size_t>(nt), 0);  // 0: never
+  std::uint32_t now = 1;
+  const auto on_flip = [&](Index t, Index u) {
+    ++now;
+    for (Index x : {t, u, tri.nbr[t][0], tri.nbr[u][0]})
+      if (x != kNone) changed[static_cast<std::size_t>(x)] = now;
+  };
+  const auto unchanged_since_check = [&](Index t) {
+    const std::uint32_t c = checked[static_cast<std::size_t>(t)];
+    if (c == 0 || changed[static_cast<std::size_t>(t)] > c) return false;
+    for (Index u : tri.nbr[t])
+      if (u != kNone && u > t && changed[static_cast<std::size_t>(u)] > c) return false;
+    return true;
+  };
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     int flips = 0;
-    const Index nt = tri.num_tri_slots();
     for (Index t = 0; t < nt; ++t) {
       if (!tri.alive[t]) continue;
+      if (unchanged_since_check(t)) continue;
+      bool flipped = false;
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];
         if (u == kNone || u < t) continue;  // each interior edge once
         if (should_flip(tri, t, j)) {
           stack.push_back({t, j});
-          flips += reconnect_from(tri, stack, 64);
+          flips += propagate(tri, stack, 64, on_flip);
+          flipped = true;
           break;  // t changed
         }
       }
+      if (!flipped) checked[static_cast<std::size_t>(t)] = now;
     }
     total += flips;
     if (flips == 0) break;

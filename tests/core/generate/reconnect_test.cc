@@ -289,6 +289,65 @@ TEST(Reconnect, ReconnectAllReachesAFixedPoint) {
       "random", 10);
 }
 
+// reconnect_all as it was before it skipped unchanged triangles in later sweeps: every sweep
+// tests every interior edge.
+int reconnect_all_every_edge(Tri& tri, int max_sweeps) {
+  int total = 0;
+  std::vector<std::pair<Index, int>> stack;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    int flips = 0;
+    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+      if (!tri.alive[t]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri.nbr[t][j];
+        if (u == kNone || u < t) continue;
+        if (gen::should_flip(tri, t, j)) {
+          stack.push_back({t, j});
+          flips += gen::reconnect_from(tri, stack, 64);
+          break;
+        }
+      }
+    }
+    total += flips;
+    if (flips == 0) break;
+  }
+  return total;
+}
+
+TEST(Reconnect, ReconnectAllSkipsOnlyWhatCannotFlip) {
+  // The same flips in the same order as testing every edge in every sweep: the same
+  // triangulation, slot for slot, for any sweep limit.
+  auto rng = std::make_shared<std::mt19937>(17);
+  std::map<std::pair<double, double>, Metric2> memo;
+  const auto random_field = [&](Vec2 p) {
+    auto it = memo.find({p.x, p.y});
+    if (it == memo.end()) it = memo.emplace(std::make_pair(p.x, p.y), random_metric(*rng)).first;
+    return it->second;
+  };
+  const auto rotating = [](Vec2 p) { return Metric2::from_sizes(0.2, 0.01, 2 * kPi * p.x * p.y); };
+  // Strong constant anisotropy: long flip cascades that exhaust their budget, so later sweeps
+  // meet triangles whose neighbours changed after they were tested.
+  const Metric2 aniso = Metric2::from_sizes(1.0, 0.004, 0.4);
+  const auto constant = [&](Vec2) { return aniso; };
+  for (const int sweeps : {1, 2, 3, 1000}) {
+    for (int which = 0; which < 3; ++which) {
+      SCOPED_TRACE(std::to_string(sweeps) + " field " + std::to_string(which));
+      const Mesh mesh = fixtures::jittered_grid(24, 0.25, 5);
+      Tri a = which == 0   ? grid_tri(mesh, rotating)
+              : which == 1 ? grid_tri(mesh, random_field)
+                           : grid_tri(mesh, constant);
+      Tri b = a;
+      const int fa = gen::reconnect_all(a, sweeps);
+      const int fb = reconnect_all_every_edge(b, sweeps);
+      EXPECT_EQ(fa, fb);
+      EXPECT_GT(fa, 20);
+      EXPECT_EQ(a.v, b.v);
+      EXPECT_EQ(a.nbr, b.nbr);
+      EXPECT_EQ(a.vt, b.vt);
+    }
+  }
+}
+
 TEST(Reconnect, ReconnectFromRespectsItsBudget) {
   const Metric2 aniso = Metric2::from_sizes(1.0, 0.05, 0.3);
   const Mesh mesh = fixtures::jittered_grid(10, 0.2, 3);
