@@ -128,7 +128,14 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
   Placement1 r;
   bool shortened = false;
   hint = at_source;
-  double ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
+  // The walk depends only on these inputs (and the field): a repeat is answered from the memo
+  // (the hint is then left at the source; callers do not use it after the placement).
+  const WalkMemo::Key key{s, d, tmax, target, at_source.triangle};
+  double ts = 0;
+  if (!ctx.walk_memo().find(key, &ts, &shortened)) {
+    ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
+    ctx.walk_memo().put(key, ts, shortened);
+  }
   r.p = s + d * ts;
   r.dir = d;
   r.shortened = shortened;
