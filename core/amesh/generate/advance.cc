@@ -371,8 +371,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
           const Index src = requests[k].source;
           // A first guess with the source's metric: when it already lands clearly too close
           // to a vertex (fronts meeting, or the neighbour's point of this generation), the
-          // iterated placement and its step check would be wasted.
-          {
+          // iterated placement and its step check would be wasted. (Off, nothing to compute.)
+          if (kQuickClose > 0) {
             const Vec2 nn = normalized(nsum);
             const Metric2& ms = tri.met[src];
             const Vec2 d0 = choose_direction(ms, nn, opt.aligned);
