@@ -568,26 +568,59 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
     return edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
   };
   int total = 0;
+  // Whether an edge is long by its vertex metrics depends on its ends only, and only flips make
+  // new edges (in the two triangles they change): after the first sweep, the triangles worth
+  // scanning are those that had a long edge, and those a flip changed (taken in the same index
+  // order, within the sweep too), which keeps the later sweeps' flips those of full scans.
+  std::vector<Index> scan, next;  // sorted triangle indices (after the first sweep)
+  std::vector<char> listed;
+  const auto note = [&](Index t) {  // t (not yet listed) has a long edge or was changed
+    if (!listed[static_cast<std::size_t>(t)]) {
+      listed[static_cast<std::size_t>(t)] = 1;
+      next.push_back(t);
+    }
+  };
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     int flips = 0;
-    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+    const bool full = sweep == 0;
+    listed.assign(static_cast<std::size_t>(tri.num_tri_slots()), 0);
+    next.clear();
+    std::size_t pos = 0;
+    for (Index t = 0;; ++t) {
+      if (!full) {  // the next listed triangle (the list may grow ahead of pos)
+        if (pos >= scan.size()) break;
+        t = scan[pos++];
+      } else if (t >= tri.num_tri_slots()) {
+        break;
+      }
       if (!tri.alive[t]) continue;
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];
         if (u == kNone || tri.constrained(t, j)) continue;
         const Index b = tri.v[t][next3(j)], c = tri.v[t][prev3(j)];
         if (!vertex_edge_longer(tri, b, c, kFillSplit)) continue;
+        note(t);
         const double l = measured(b, c);
         if (l <= kFillSplit) continue;
         const Index a = tri.v[t][j], d = tri.v[u][tri.nbr_index(u, t)];
         if (!tri.flippable(t, j) || measured(a, d) >= l) continue;
         tri.flip(t, j);
         ++flips;
+        note(u);
+        // u, changed, is scanned later in this sweep when its index is higher (as in a full
+        // scan): insert it into the rest of the list.
+        if (!full && u > t) {
+          const auto rest = scan.begin() + static_cast<std::ptrdiff_t>(pos);
+          const auto at = std::lower_bound(rest, scan.end(), u);
+          if (at == scan.end() || *at != u) scan.insert(at, u);
+        }
         break;  // t changed
       }
     }
     total += flips;
     if (flips == 0) break;
+    std::sort(next.begin(), next.end());
+    scan.swap(next);
   }
   return total;
 }
