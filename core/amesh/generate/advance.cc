@@ -100,11 +100,16 @@ struct Candidate {
 
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
                        double target, bool aligned) {
+  return place_point(ctx, s, ms, ms.log(), hint, n, target, aligned);
+}
+
+Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
+                       LocateHint& hint, Vec2 n, double target, bool aligned) {
   Metric2 m = ms;
   Vec2 d = choose_direction(m, n, aligned);
   double t = target / std::max(1e-300, m.length(d));
   Vec2 p = s + d * t;
-  const Sym2 ls = ms.log();
+  const Sym2 ls = ms_log;
   const LocateHint at_source = hint;  // the walk below starts at s again
   for (int it = 0; it < 5; ++it) {
     // The direction is that of the chord's middle (averaged with the source's): at a curved
@@ -383,8 +388,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
             }
           }
           LocateHint h = tri.hint[src];
-          Placement1 pl =
-              place_point(ctx, tri.xy[src], tri.met[src], h, normalized(nsum), 1.0, opt.aligned);
+          Placement1 pl = place_point(ctx, tri.xy[src], tri.met[src], tri.lm[src], h,
+                                      normalized(nsum), 1.0, opt.aligned);
           cands.push_back({pl.p, src, requests[k].t});
         }
         i = j;

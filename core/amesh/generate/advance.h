@@ -33,6 +33,9 @@ struct Placement1 {
 };
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
                        double target, bool aligned);
+// The same with ms.log() given (a vertex's Tri::lm): no logarithm to compute again.
+Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
+                       LocateHint& hint, Vec2 n, double target, bool aligned);
 
 // Advances from the boundary edges, or (seeds given) from the active edges around those vertices.
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,

@@ -228,6 +228,23 @@ TEST(Placement, VaryingMetricStepHasUnitLength) {
 namespace amesh {
 namespace {
 
+TEST(Placement, GivenLogIsTheSamePlacement) {
+  const auto f = [](Vec2 p) { return Metric2::from_sizes(0.04 + 0.1 * p.y, 0.008, 1.0 + p.x); };
+  for (const Vec2 n : {Vec2{0.6, 0.8}, Vec2{-1, 0}, Vec2{0, -1}}) {
+    test::Ctx c1(std::make_shared<test::FnField>(f)), c2(std::make_shared<test::FnField>(f));
+    const Vec2 s{0.4, 0.45};
+    const Metric2 ms = f(s);
+    LocateHint h1, h2;
+    const gen::Placement1 a = gen::place_point(c1.ctx, s, ms, h1, n, 1.0, true);
+    const gen::Placement1 b = gen::place_point(c2.ctx, s, ms, ms.log(), h2, n, 1.0, true);
+    EXPECT_EQ(a.p.x, b.p.x);
+    EXPECT_EQ(a.p.y, b.p.y);
+    EXPECT_EQ(a.dir.x, b.dir.x);
+    EXPECT_EQ(a.dir.y, b.dir.y);
+    EXPECT_GT(norm(a.p - s), 0.005);
+  }
+}
+
 TEST(WalkMemo, AnswersOnlyTheExactInputs) {
   gen::WalkMemo memo;
   const gen::WalkMemo::Key k{{0.25, 0.5}, {1.0, 0.0}, 0.1, 1.0, 7};
