@@ -35,16 +35,23 @@ class WalkMemo {
     return true;
   }
   void put(const Key& k, double t, bool reached) {
-    if (slots_.empty()) slots_.resize(kSlots);
+    if (slots_.size() < kMaxSlots && ++puts_ > slots_.size()) grow();
     slots_[slot(k)] = {k, t, reached, true};
   }
 
  private:
-  static constexpr std::size_t kSlots = std::size_t{1} << 15;
+  // Grows with use (small meshes allocate little), up to 64k slots (4.7 MB).
+  static constexpr std::size_t kMaxSlots = std::size_t{1} << 16;
+  void grow() {
+    std::vector<Entry> old = std::move(slots_);
+    slots_.assign(old.empty() ? 1024 : 2 * old.size(), Entry{});
+    for (const Entry& e : old)
+      if (e.used) slots_[slot(e.key)] = e;
+  }
   struct Entry {
-    Key key;
-    double t;
-    bool reached, used;
+    Key key{};
+    double t = 0;
+    bool reached = false, used = false;
   };
   static std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
   static bool same(const Key& a, const Key& b) {
@@ -52,7 +59,7 @@ class WalkMemo {
            bits(a.d.y) == bits(b.d.y) && bits(a.tmax) == bits(b.tmax) &&
            bits(a.target) == bits(b.target) && a.hint == b.hint;
   }
-  static std::size_t slot(const Key& k) {
+  std::size_t slot(const Key& k) const {
     std::uint64_t h = bits(k.s.x) * 0x9E3779B97F4A7C15ULL;
     h ^= bits(k.s.y) + 0x632BE59BD9B4E019ULL + (h << 6) + (h >> 2);
     h ^= bits(k.d.x) * 0xff51afd7ed558ccdULL;
@@ -60,9 +67,10 @@ class WalkMemo {
     h ^= h >> 33;
     h *= 0xff51afd7ed558ccdULL;
     h ^= h >> 33;
-    return static_cast<std::size_t>(h) & (kSlots - 1);
+    return static_cast<std::size_t>(h) & (slots_.size() - 1);
   }
   std::vector<Entry> slots_;
+  std::size_t puts_ = 0;
 };
 
 class Context {
