@@ -223,10 +223,11 @@ void for_segment_cells(Vec2 a, Vec2 b, double cell, const F& cells_of_box) {
 }  // namespace
 
 std::size_t Locator::cell_of(Vec2 p, int& ix, int& iy) const {
-  const double fx = std::floor((p.x - lo_.x) / cell_);
-  const double fy = std::floor((p.y - lo_.y) / cell_);
-  ix = static_cast<int>(std::clamp(fx, 0.0, static_cast<double>(nx_ - 1)));
-  iy = static_cast<int>(std::clamp(fy, 0.0, static_cast<double>(ny_ - 1)));
+  // floor() clamped to [0, n - 1]: for the non-negative values kept, truncation is floor.
+  const double fx = (p.x - lo_.x) / cell_;
+  const double fy = (p.y - lo_.y) / cell_;
+  ix = fx >= 0.0 ? (fx < nx_ - 1 ? static_cast<int>(fx) : nx_ - 1) : 0;
+  iy = fy >= 0.0 ? (fy < ny_ - 1 ? static_cast<int>(fy) : ny_ - 1) : 0;
   return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) +
          static_cast<std::size_t>(ix);
 }
@@ -317,15 +318,15 @@ Location Locator::locate(const Mesh& mesh, Vec2 p, Index hint) const {
   }
   if (!is_finite(p)) return Location{};
   Location loc;
-  int ci, cj;
-  const std::size_t c = cell_of(p, ci, cj);
   const bool in_box = p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y;
   // A triangle that holds p strictly inside is the only one that holds it (in a conforming
   // mesh), so it is also the walk's answer: the hint and the triangles of p's cell are tried
   // first, a few tests instead of a walk of many steps. Points on an edge or a vertex, or
   // outside, are left to the walk and the search below (which decide those ties).
+  if (in_box && strictly_inside(mesh, hint, p)) return strict_location(mesh, hint, p);
+  int ci, cj;
+  const std::size_t c = cell_of(p, ci, cj);
   if (in_box) {
-    if (strictly_inside(mesh, hint, p)) return strict_location(mesh, hint, p);
     for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
       const Index t = tri_list_[k];
       if (t != hint && strictly_inside(mesh, t, p)) return strict_location(mesh, t, p);
