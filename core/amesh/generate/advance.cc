@@ -214,13 +214,24 @@ class Inserter {
       }
       begin = end;
     }
+    // The answer is an "any": each vertex (shared by several of the triangles) is measured
+    // once, by a per-call stamp.
+    const std::size_t nv = static_cast<std::size_t>(tri_.num_vertices());
+    if (stamp_.size() < nv) stamp_.resize(std::max(nv, 2 * stamp_.size()), 0);
+    if (++call_ == 0) {  // wrapped: clear the stamps
+      std::fill(stamp_.begin(), stamp_.end(), 0);
+      call_ = 1;
+    }
     for (Index t : visited_) {
       const auto& v = tri_.v[t];
       for (int j = 0; j < 3; ++j) {
         const Index x = v[j];
-        const Vec2 e = tri_.xy[x] - p;
-        const double l = 0.5 * (mp.length(e) + tri_.met[x].length(e));
-        if (l < limit) return true;
+        if (stamp_[static_cast<std::size_t>(x)] != call_) {
+          stamp_[static_cast<std::size_t>(x)] = call_;
+          const Vec2 e = tri_.xy[x] - p;
+          const double l = 0.5 * (mp.length(e) + tri_.met[x].length(e));
+          if (l < limit) return true;
+        }
         if (tri_.constrained(t, j)) {
           // Distance from p to the segment, in the metric at p.
           const Vec2 a = tri_.xy[v[next3(j)]], b = tri_.xy[v[prev3(j)]];
@@ -239,6 +250,8 @@ class Inserter {
   AdvanceStats& stats_;
   std::vector<std::pair<Index, int>> stack_;
   std::vector<Index> visited_;
+  std::vector<std::uint32_t> stamp_;  // too_near(): vertex measured in call number call_
+  std::uint32_t call_ = 0;
 };
 
 struct FrontEdge {
