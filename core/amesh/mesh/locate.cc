@@ -323,10 +323,12 @@ Location Locator::locate(const Mesh& mesh, Vec2 p, Index hint) const {
   // mesh), so it is also the walk's answer: the hint and the triangles of p's cell are tried
   // first, a few tests instead of a walk of many steps. Points on an edge or a vertex, or
   // outside, are left to the walk and the search below (which decide those ties).
-  if (in_box && strictly_inside(mesh, hint, p)) return strict_location(mesh, hint, p);
+  // (On the box's sides, p is strictly inside no triangle: boundary points go to the walk.)
+  const bool inside_box = p.x > lo_.x && p.x < hi_.x && p.y > lo_.y && p.y < hi_.y;
+  if (inside_box && strictly_inside(mesh, hint, p)) return strict_location(mesh, hint, p);
   int ci, cj;
   const std::size_t c = cell_of(p, ci, cj);
-  if (in_box) {
+  if (inside_box) {
     for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
       const Index t = tri_list_[k];
       if (t != hint && strictly_inside(mesh, t, p)) return strict_location(mesh, t, p);
