@@ -229,7 +229,7 @@ class Inserter {
         if (stamp_[static_cast<std::size_t>(x)] != call_) {
           stamp_[static_cast<std::size_t>(x)] = call_;
           const Vec2 e = tri_.xy[x] - p;
-          const double l = 0.5 * (mp.length(e) + tri_.met[x].length(e));
+          const double l = 0.5 * (metric_length(mp, e) + metric_length(tri_.met[x], e));
           if (l < limit) return true;
         }
         if (tri_.constrained(t, j)) {

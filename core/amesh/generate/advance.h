@@ -6,6 +6,8 @@
 // splits the edges still too long (where fronts met) so that no edge is left far above unit.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -104,6 +106,12 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
 // sweep, which would undo it. Returns the flips.
 int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps);
 
+// Metric2::length(u), computed the same way (sqrt of the clamped quadratic form) but inline:
+// the hot loops below call it millions of times, and across translation units it is a call.
+inline double metric_length(const Metric2& m, Vec2 u) {
+  return std::sqrt(std::max(0.0, m.length2(u)));
+}
+
 // Metric length of the edge (a, b) from the vertex metrics (geometric law, paper eq. 6).
 inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
   return edge_length_geometric(tri.xy[b] - tri.xy[a], tri.met[a], tri.met[b]);
@@ -114,7 +122,7 @@ inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
 // means.
 inline bool vertex_edge_longer(const Tri& tri, Index a, Index b, double threshold) {
   const Vec2 e = tri.xy[b] - tri.xy[a];
-  const double la = tri.met[a].length(e), lb = tri.met[b].length(e);
+  const double la = metric_length(tri.met[a], e), lb = metric_length(tri.met[b], e);
   if (la + lb <= 2 * threshold) return false;
   if (la * lb > threshold * threshold) return true;
   return edge_length_geometric(e, tri.met[a], tri.met[b]) > threshold;
