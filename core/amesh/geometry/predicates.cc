@@ -56,7 +56,10 @@ int orient2d(Vec2 a, Vec2 b, Vec2 c) {
   const double detright = (a.y - c.y) * (b.x - c.x);
   const double det = detleft - detright;
   const double detsum = std::abs(detleft) + std::abs(detright);
-  if ((detleft > 0) != (detright > 0) && detleft != 0 && detright != 0) return det > 0 ? 1 : -1;
+  // Products of opposite signs decide, also when one overflowed to infinity (its sign is still
+  // right); not when a product is NaN (an overflowed difference times an exact 0).
+  if ((detleft > 0) != (detright > 0) && detleft != 0 && detright != 0 && !std::isnan(det))
+    return det > 0 ? 1 : -1;
   constexpr double kEps = 0x1p-53;
   constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
   if (detsum > 1e-280 && std::abs(det) > kErrBoundA * detsum) return det > 0 ? 1 : -1;

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
 namespace amesh::geometry {
@@ -73,6 +75,52 @@ TEST(Predicates, Orient2dBasicAndNonFinite) {
   EXPECT_EQ(orient2d({nan, 0}, {1, 0}, {0, 1}), 0);
   EXPECT_EQ(orient2d({0, 0}, {INFINITY, 0}, {0, 1}), 0);
   EXPECT_EQ(incircle({0, 0}, {1, 0}, {0, 1}, {nan, nan}), 0);
+}
+
+// orient2d decides most calls with its floating-point filter before any other check; the
+// answers must stay those of the exact predicate (CGAL's, on the same doubles) for finite
+// input and 0 for non-finite input, also for coincident, collinear, tiny (underflowing),
+// huge (overflowing) and mixed-magnitude coordinates.
+TEST(Predicates, Orient2dFilterFirstAgreesWithExactOnAdversarialInput) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const double specials[] = {0.0,    -0.0,  1.0,   -1.0,     0.5,       1e-300,   -1e-300,
+                             1e-160, 1e160, 1e300, -1e300,   1.7e308,   -1.7e308, 4.9e-324,
+                             0.1,    0.3,   1e-20, INFINITY, -INFINITY, NAN};
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> pick(0, 19), lattice(0, 4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int checked = 0;
+  for (int i = 0; i < 400000; ++i) {
+    Vec2 p[3];
+    for (Vec2& q : p) {
+      switch (i % 4) {
+        case 0:
+          q = {specials[pick(rng)], specials[pick(rng)]};
+          break;
+        case 1:
+          q = {double(lattice(rng)), double(lattice(rng))};
+          break;  // many collinear
+        case 2:
+          q = {u(rng), u(rng)};
+          break;
+        default:
+          q = {specials[pick(rng)] * u(rng), u(rng) * 1e-150};
+          break;
+      }
+    }
+    if (i % 7 == 0) p[2] = p[0] + (p[1] - p[0]) * 0.5;  // (nearly) collinear
+    if (i % 11 == 0) p[1] = p[0];                       // coincident
+    const bool finite = std::isfinite(p[0].x) && std::isfinite(p[0].y) && std::isfinite(p[1].x) &&
+                        std::isfinite(p[1].y) && std::isfinite(p[2].x) && std::isfinite(p[2].y);
+    const int want = finite ? static_cast<int>(CGAL::orientation(K::Point_2(p[0].x, p[0].y),
+                                                                 K::Point_2(p[1].x, p[1].y),
+                                                                 K::Point_2(p[2].x, p[2].y)))
+                            : 0;
+    ASSERT_EQ(orient2d(p[0], p[1], p[2]), want) << p[0].x << " " << p[0].y << ", " << p[1].x << " "
+                                                << p[1].y << ", " << p[2].x << " " << p[2].y;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 400000);
 }
 
 TEST(Predicates, IncircleCocircularPythagoreanPoints) {
