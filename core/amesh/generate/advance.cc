@@ -100,11 +100,16 @@ struct Candidate {
 
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
                        double target, bool aligned) {
+  return place_point(ctx, s, ms, ms.log(), hint, n, target, aligned);
+}
+
+Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
+                       LocateHint& hint, Vec2 n, double target, bool aligned) {
   Metric2 m = ms;
   Vec2 d = choose_direction(m, n, aligned);
   double t = target / std::max(1e-300, m.length(d));
   Vec2 p = s + d * t;
-  const Sym2 ls = ms.log();
+  const Sym2 ls = ms_log;
   const LocateHint at_source = hint;  // the walk below starts at s again
   for (int it = 0; it < 5; ++it) {
     // The direction is that of the chord's middle (averaged with the source's): at a curved
@@ -128,7 +133,14 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
   Placement1 r;
   bool shortened = false;
   hint = at_source;
-  double ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
+  // The walk depends only on these inputs (and the field): a repeat is answered from the memo
+  // (the hint is then left at the source; callers do not use it after the placement).
+  const WalkMemo::Key key{s, d, tmax, target, at_source.triangle};
+  double ts = 0;
+  if (!ctx.walk_memo().find(key, &ts, &shortened)) {
+    ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
+    ctx.walk_memo().put(key, ts, shortened);
+  }
   r.p = s + d * ts;
   r.dir = d;
   r.shortened = shortened;
@@ -257,15 +269,26 @@ class Inserter {
         if (segment_distance(mp, p, a, b) < reach) visit(u);
       }
     }
+    // The answer is an "any": each vertex (shared by several of the triangles) is measured
+    // once, by a per-call stamp.
+    const std::size_t nv = static_cast<std::size_t>(tri_.num_vertices());
+    if (vstamp_.size() < nv) vstamp_.resize(std::max(nv, 2 * vstamp_.size()), 0);
+    if (++vcall_ == 0) {  // wrapped: clear the stamps
+      std::fill(vstamp_.begin(), vstamp_.end(), 0);
+      vcall_ = 1;
+    }
     for (Index t : visited_) {
       const auto& v = tri_.v[t];
       for (int j = 0; j < 3; ++j) {
         const Index x = v[j];
-        const Vec2 e = tri_.xy[x] - p;
-        const double l = 0.5 * (mp.length(e) + tri_.met[x].length(e));
-        if (l < limit) {
-          last_near_ = x;
-          return true;
+        if (vstamp_[static_cast<std::size_t>(x)] != vcall_) {
+          vstamp_[static_cast<std::size_t>(x)] = vcall_;
+          const Vec2 e = tri_.xy[x] - p;
+          const double l = 0.5 * (metric_length(mp, e) + metric_length(tri_.met[x], e));
+          if (l < limit) {
+            last_near_ = x;
+            return true;
+          }
         }
         if (tri_.constrained(t, j)) {
           const Vec2 a = tri_.xy[v[next3(j)]], b = tri_.xy[v[prev3(j)]];
@@ -294,8 +317,10 @@ class Inserter {
   }
 
   std::vector<Index> visited_;
-  std::vector<std::uint32_t> mark_;
+  std::vector<std::uint32_t> mark_;  // too_near(): triangle visited in flood number stamp_
   std::uint32_t stamp_ = 0;
+  std::vector<std::uint32_t> vstamp_;  // too_near(): vertex measured in call number vcall_
+  std::uint32_t vcall_ = 0;
 };
 
 struct FrontEdge {
@@ -303,14 +328,36 @@ struct FrontEdge {
   Index t;
 };
 
+// Triangles marked during one collect_front() call (the marks set are cleared on the next).
+struct TriMarks {
+  std::vector<char> mark;
+  std::vector<Index> set;
+  void clear() {
+    for (Index t : set) mark[static_cast<std::size_t>(t)] = 0;
+    set.clear();
+  }
+  // True when t was not marked (it is now).
+  bool insert(Index t) {
+    const std::size_t i = static_cast<std::size_t>(t);
+    if (i >= mark.size()) mark.resize(std::max(i + 1, 2 * mark.size()), 0);
+    if (mark[i]) return false;
+    mark[i] = 1;
+    set.push_back(t);
+    return true;
+  }
+};
+
 // Adds to `front` the active edges of the triangles around the vertices in `fresh`.
 void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used,
-                   std::vector<FrontEdge>& front, std::vector<Index>& ring) {
+                   std::vector<FrontEdge>& front, std::vector<Index>& ring, TriMarks& done) {
+  done.clear();
   for (Index x : fresh) {
     ring.clear();
     tri.ring(x, ring);
     for (Index t : ring) {
-      // The comparisons mostly without the logarithm (vertex_edge_longer).
+      // A triangle around several fresh vertices would add nothing the second time: its edges
+      // are in `used` already. The comparisons mostly without the logarithm.
+      if (!done.insert(t)) continue;
       if (!triangle_large(tri, t)) continue;
       for (int j = 0; j < 3; ++j) {
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
@@ -395,6 +442,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   KeySet used;
   std::vector<FrontEdge> front, next_front;
   std::vector<Index> ring;
+  TriMarks done;
   // Initial front: the boundary edges, advancing into the domain; or the edges around seeds.
   for (Index t = 0; t < tri.num_tri_slots(); ++t) {
     if (!tri.alive[t]) continue;
@@ -405,7 +453,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       if (!seeds && triangle_large(tri, t)) front.push_back({a, b, t});
     }
   }
-  if (seeds) collect_front(tri, *seeds, used, front, ring);
+  if (seeds) collect_front(tri, *seeds, used, front, ring, done);
   FrontQueue queue;
   for (const FrontEdge& f : front) queue.push(tri, f);
   queue.pop_finest(&front);
@@ -472,27 +520,27 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
             }
           }
           const Index src = requests[k].source;
+          const Vec2 nn = normalized(nsum);
+          const Metric2& ms = tri.met[src];
+          const Vec2 d0 = choose_direction(ms, nn, opt.aligned);
           // A first guess with the source's metric: when it already lands clearly too close
           // to a vertex (fronts meeting, or the neighbour's point of this generation), the
-          // iterated placement and its step check would be wasted.
-          {
-            const Vec2 nn = normalized(nsum);
-            const Metric2& ms = tri.met[src];
-            const Vec2 d0 = choose_direction(ms, nn, opt.aligned);
+          // iterated placement and its step check would be wasted. (Off, nothing to compute.)
+          if (kQuickClose > 0) {
             const Vec2 p0 = tri.xy[src] + d0 * (1.0 / std::max(1e-300, ms.length(d0)));
-            if (kQuickClose > 0 && ins.quick_reject(p0, ms, tri.vt[src], kQuickClose)) {
+            if (ins.quick_reject(p0, ms, tri.vt[src], kQuickClose)) {
               ++stats.rejected_close;
               continue;
             }
-            // The two front edges at a vertex are often at different levels, so in different
-            // generations: a second placement in a direction already taken from this vertex
-            // would land on the point the first made (or be refused as the first was).
-            if (!dirs.seen_or_add(src, opt.aligned ? d0 : nn, opt.aligned ? 0.999 : kSameNormal))
-              continue;
           }
+          // The two front edges at a vertex are often at different levels, so in different
+          // generations: a second placement in a direction already taken from this vertex
+          // would land on the point the first made (or be refused as the first was).
+          if (!dirs.seen_or_add(src, opt.aligned ? d0 : nn, opt.aligned ? 0.999 : kSameNormal))
+            continue;
           LocateHint h = tri.hint[src];
-          Placement1 pl =
-              place_point(ctx, tri.xy[src], tri.met[src], h, normalized(nsum), 1.0, opt.aligned);
+          Placement1 pl = place_point(ctx, tri.xy[src], tri.met[src], tri.lm[src], h,
+                                      normalized(nsum), 1.0, opt.aligned);
           cands.push_back({pl.p, src, requests[k].t});
         }
         i = j;
@@ -565,7 +613,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       }
     }
     next_front.clear();
-    collect_front(tri, fresh, used, next_front, ring);
+    collect_front(tri, fresh, used, next_front, ring, done);
     for (const FrontEdge& f : next_front) queue.push(tri, f);
     queue.pop_finest(&front);
     ctx.progress("insert", 0.0, tri.num_vertices());
@@ -724,26 +772,59 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
     return edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
   };
   int total = 0;
+  // Whether an edge is long by its vertex metrics depends on its ends only, and only flips make
+  // new edges (in the two triangles they change): after the first sweep, the triangles worth
+  // scanning are those that had a long edge, and those a flip changed (taken in the same index
+  // order, within the sweep too), which keeps the later sweeps' flips those of full scans.
+  std::vector<Index> scan, next;  // sorted triangle indices (after the first sweep)
+  std::vector<char> listed;
+  const auto note = [&](Index t) {  // t (not yet listed) has a long edge or was changed
+    if (!listed[static_cast<std::size_t>(t)]) {
+      listed[static_cast<std::size_t>(t)] = 1;
+      next.push_back(t);
+    }
+  };
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     int flips = 0;
-    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+    const bool full = sweep == 0;
+    listed.assign(static_cast<std::size_t>(tri.num_tri_slots()), 0);
+    next.clear();
+    std::size_t pos = 0;
+    for (Index t = 0;; ++t) {
+      if (!full) {  // the next listed triangle (the list may grow ahead of pos)
+        if (pos >= scan.size()) break;
+        t = scan[pos++];
+      } else if (t >= tri.num_tri_slots()) {
+        break;
+      }
       if (!tri.alive[t]) continue;
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];
         if (u == kNone || tri.constrained(t, j)) continue;
         const Index b = tri.v[t][next3(j)], c = tri.v[t][prev3(j)];
         if (!vertex_edge_longer(tri, b, c, kFillSplit)) continue;
+        note(t);
         const double l = measured(b, c);
         if (l <= kFillSplit) continue;
         const Index a = tri.v[t][j], d = tri.v[u][tri.nbr_index(u, t)];
         if (!tri.flippable(t, j) || measured(a, d) >= l) continue;
         tri.flip(t, j);
         ++flips;
+        note(u);
+        // u, changed, is scanned later in this sweep when its index is higher (as in a full
+        // scan): insert it into the rest of the list.
+        if (!full && u > t) {
+          const auto rest = scan.begin() + static_cast<std::ptrdiff_t>(pos);
+          const auto at = std::lower_bound(rest, scan.end(), u);
+          if (at == scan.end() || *at != u) scan.insert(at, u);
+        }
         break;  // t changed
       }
     }
     total += flips;
     if (flips == 0) break;
+    std::sort(next.begin(), next.end());
+    scan.swap(next);
   }
   return total;
 }

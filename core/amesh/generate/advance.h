@@ -6,6 +6,8 @@
 // splits the edges still too long (where fronts met) so that no edge is left far above unit.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,7 +27,8 @@ struct AdvanceStats {
 
 // Candidate placement from start point s with inward normal n at metric target length.
 // Exposed for tests: returns the candidate, the direction used and whether the step was
-// shortened by the quadrature check.
+// shortened by the quadrature check. A walk already done in this context with the same inputs
+// is answered from ctx.walk_memo(); `hint` is scratch (meaningless afterwards).
 struct Placement1 {
   Vec2 p;
   Vec2 dir;
@@ -33,6 +36,9 @@ struct Placement1 {
 };
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
                        double target, bool aligned);
+// The same with ms.log() given (a vertex's Tri::lm): no logarithm to compute again.
+Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
+                       LocateHint& hint, Vec2 n, double target, bool aligned);
 
 // Advances from the boundary edges, or (seeds given) from the active edges around those vertices.
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
@@ -108,6 +114,12 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps);
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
                       int max_rounds);
 
+// Metric2::length(u), computed the same way (sqrt of the clamped quadratic form) but inline:
+// the hot loops below call it millions of times, and across translation units it is a call.
+inline double metric_length(const Metric2& m, Vec2 u) {
+  return std::sqrt(std::max(0.0, m.length2(u)));
+}
+
 // Metric length of the edge (a, b) from the vertex metrics (geometric law, paper eq. 6).
 inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
   return edge_length_geometric(tri.xy[b] - tri.xy[a], tri.met[a], tri.met[b]);
@@ -118,7 +130,7 @@ inline double vertex_edge_length(const Tri& tri, Index a, Index b) {
 // means.
 inline bool vertex_edge_longer(const Tri& tri, Index a, Index b, double threshold) {
   const Vec2 e = tri.xy[b] - tri.xy[a];
-  const double la = tri.met[a].length(e), lb = tri.met[b].length(e);
+  const double la = metric_length(tri.met[a], e), lb = metric_length(tri.met[b], e);
   if (la + lb <= 2 * threshold) return false;
   if (la * lb > threshold * threshold) return true;
   return edge_length_geometric(e, tri.met[a], tri.met[b]) > threshold;

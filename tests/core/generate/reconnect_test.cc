@@ -1,6 +1,7 @@
 // Local reconnection in the metric (gen::should_flip, reconnect_all, max_metric_angle;
 // DESIGN.md §2 step 7).
 #include "amesh/generate/reconnect.h"
+#include "amesh/generate/advance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -287,6 +288,123 @@ TEST(Reconnect, ReconnectAllReachesAFixedPoint) {
         return it->second;
       },
       "random", 10);
+}
+
+// reconnect_all as it was before it skipped unchanged triangles in later sweeps: every sweep
+// tests every interior edge.
+int reconnect_all_every_edge(Tri& tri, int max_sweeps) {
+  int total = 0;
+  std::vector<std::pair<Index, int>> stack;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    int flips = 0;
+    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+      if (!tri.alive[t]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri.nbr[t][j];
+        if (u == kNone || u < t) continue;
+        if (gen::should_flip(tri, t, j)) {
+          stack.push_back({t, j});
+          flips += gen::reconnect_from(tri, stack, 64);
+          break;
+        }
+      }
+    }
+    total += flips;
+    if (flips == 0) break;
+  }
+  return total;
+}
+
+TEST(Reconnect, ReconnectAllSkipsOnlyWhatCannotFlip) {
+  // The same flips in the same order as testing every edge in every sweep: the same
+  // triangulation, slot for slot, for any sweep limit.
+  auto rng = std::make_shared<std::mt19937>(17);
+  std::map<std::pair<double, double>, Metric2> memo;
+  const auto random_field = [&](Vec2 p) {
+    auto it = memo.find({p.x, p.y});
+    if (it == memo.end()) it = memo.emplace(std::make_pair(p.x, p.y), random_metric(*rng)).first;
+    return it->second;
+  };
+  const auto rotating = [](Vec2 p) { return Metric2::from_sizes(0.2, 0.01, 2 * kPi * p.x * p.y); };
+  // Strong constant anisotropy: long flip cascades that exhaust their budget, so later sweeps
+  // meet triangles whose neighbours changed after they were tested.
+  const Metric2 aniso = Metric2::from_sizes(1.0, 0.004, 0.4);
+  const auto constant = [&](Vec2) { return aniso; };
+  for (const int sweeps : {1, 2, 3, 1000}) {
+    for (int which = 0; which < 3; ++which) {
+      SCOPED_TRACE(std::to_string(sweeps) + " field " + std::to_string(which));
+      const Mesh mesh = fixtures::jittered_grid(24, 0.25, 5);
+      Tri a = which == 0   ? grid_tri(mesh, rotating)
+              : which == 1 ? grid_tri(mesh, random_field)
+                           : grid_tri(mesh, constant);
+      Tri b = a;
+      const int fa = gen::reconnect_all(a, sweeps);
+      const int fb = reconnect_all_every_edge(b, sweeps);
+      EXPECT_EQ(fa, fb);
+      EXPECT_GT(fa, 20);
+      EXPECT_EQ(a.v, b.v);
+      EXPECT_EQ(a.nbr, b.nbr);
+      EXPECT_EQ(a.vt, b.vt);
+    }
+  }
+}
+
+// flip_long_edges as it was before its later sweeps scanned only the triangles with long
+// edges or changed: every sweep scans every triangle.
+int flip_long_edges_every_triangle(Tri& tri, gen::Context& ctx, int max_sweeps) {
+  const auto measured = [&](Index a, Index b) {
+    LocateHint h = tri.hint[a];
+    return edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
+  };
+  int total = 0;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    int flips = 0;
+    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+      if (!tri.alive[t]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri.nbr[t][j];
+        if (u == kNone || tri.constrained(t, j)) continue;
+        const Index b = tri.v[t][gen::next3(j)], c = tri.v[t][gen::prev3(j)];
+        if (!gen::vertex_edge_longer(tri, b, c, 1.8)) continue;
+        const double l = measured(b, c);
+        if (l <= 1.8) continue;
+        const Index a = tri.v[t][j], d = tri.v[u][tri.nbr_index(u, t)];
+        if (!tri.flippable(t, j) || measured(a, d) >= l) continue;
+        tri.flip(t, j);
+        ++flips;
+        break;
+      }
+    }
+    total += flips;
+    if (flips == 0) break;
+  }
+  return total;
+}
+
+TEST(Reconnect, FlipLongEdgesLaterSweepsScanOnlyWhatCanFlip) {
+  // Sizes below the grid spacing in a rotating direction: many long edges, flips over several
+  // sweeps. The same flips in the same order as full scans, for any sweep limit.
+  const auto field = [](Vec2 p) {
+    return Metric2::from_sizes(0.06, 0.012, 2 * kPi * (p.x + 0.5 * p.y));
+  };
+  test::Ctx c(std::make_shared<test::FnField>(field));
+  int first = 0, most = 0;
+  for (const int sweeps : {1, 2, 3, 100}) {
+    SCOPED_TRACE(sweeps);
+    const Mesh mesh = fixtures::jittered_grid(24, 0.3, 9);
+    Tri a = grid_tri(mesh, field);
+    Tri b = a;
+    const int fa = gen::flip_long_edges(a, c.ctx, sweeps);
+    const int fb = flip_long_edges_every_triangle(b, c.ctx, sweeps);
+    EXPECT_EQ(fa, fb);
+    EXPECT_EQ(a.v, b.v);
+    EXPECT_EQ(a.nbr, b.nbr);
+    EXPECT_EQ(gen::check_tri(a), "");
+    if (sweeps == 1) first = fa;
+    most = std::max(most, fa);
+  }
+  EXPECT_GT(first, 20);
+  EXPECT_GT(most, first);  // later sweeps flip too
 }
 
 TEST(Reconnect, ReconnectFromRespectsItsBudget) {
