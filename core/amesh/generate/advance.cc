@@ -641,6 +641,17 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     Index near;  // a vertex of its triangle
   };
   std::vector<Centre> centres;
+  // Each triangle's centroid once across calls: its vertex set's key in `measured` (edge keys
+  // have the top bit clear).
+  const auto centre_unchecked = [&](Index t) {
+    if (!measured) return true;
+    std::array<Index, 3> sv = tri.v[t];
+    std::sort(sv.begin(), sv.end());
+    std::uint64_t key = static_cast<std::uint32_t>(sv[0]);
+    key = key * 0x9e3779b97f4a7c15ULL + static_cast<std::uint32_t>(sv[1]);
+    key = key * 0x9e3779b97f4a7c15ULL + static_cast<std::uint32_t>(sv[2]);
+    return measured->insert(key | (std::uint64_t{1} << 63));
+  };
   for (int pass = 0; pass < 32; ++pass) {
     longs.clear();
     const bool partial = pass > 0;
@@ -670,7 +681,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     for (Index it = 0; it < n_scan; ++it) {
       const Index t = partial ? cand[static_cast<std::size_t>(it)] : it;
       if (!tri.alive[t]) continue;
-      if (measure_hidden && pass == 0) {
+      if (measure_hidden && pass == 0 && centre_unchecked(t)) {
         // A fine zone inside the triangle that its edges' quadrature misses (a spot smaller
         // than the coarse size between the edges): the metric at the centroid makes the
         // triangle long where the vertex metrics do not. The centroid is then a seed in it.
