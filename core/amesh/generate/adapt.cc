@@ -157,8 +157,12 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   clock.lap("fill");
   stats.flips += gen::reconnect_all(tri, 8);
   stats.flips += gen::flip_long_edges(tri, ctx, 4);
+  // Flat triangles first, so that the edges their flips make long are split by the repair;
+  // again last, since a flat triangle is worse than a long edge.
+  stats.flips += gen::flip_flat_triangles(tri, 4);
   if (gen::repair_long_edges(tri, ctx, stats, &measured, 4) > 0) {
     stats.flips += gen::flip_long_edges(tri, ctx, 4);
+    stats.flips += gen::flip_flat_triangles(tri, 4);
   }
   clock.lap("reconnect");
   if (options.smoothing) {

@@ -939,3 +939,50 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
 }
 
 }  // namespace amesh::gen
+
+namespace amesh::gen {
+
+int flip_flat_triangles(Tri& tri, int max_sweeps) {
+  // Twice the area over the longest edge squared, computed as a reader of the written mesh
+  // computes the area: (b - a) x (c - a) in doubles, in the stored vertex order.
+  const auto flatness = [&](Index a, Index b, Index c) {
+    const Vec2 pa = tri.xy[a], pb = tri.xy[b], pc = tri.xy[c];
+    const double cr = (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x);
+    const double l2 = std::max({norm2(pb - pa), norm2(pc - pb), norm2(pa - pc)});
+    return l2 > 0 ? cr / l2 : 0.0;
+  };
+  constexpr double kFlat = 1e-10;
+  int total = 0;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    int flips = 0;
+    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
+      if (!tri.alive[t]) continue;
+      const auto v = tri.v[t];
+      const double f = flatness(v[0], v[1], v[2]);
+      if (f > kFlat) continue;
+      // The edge opposite the flat angle is the longest.
+      int j = 0;
+      double best = -1;
+      for (int k = 0; k < 3; ++k) {
+        const double l2 = norm2(tri.xy[v[prev3(k)]] - tri.xy[v[next3(k)]]);
+        if (l2 > best) {
+          best = l2;
+          j = k;
+        }
+      }
+      if (!tri.flippable(t, j)) continue;
+      const Index u = tri.nbr[t][j];
+      const Index a = v[j], b = v[next3(j)], c = v[prev3(j)];
+      const Index d = tri.v[u][tri.nbr_index(u, t)];
+      // After the flip t = (a, b, d) and u = (d, c, a).
+      if (std::min(flatness(a, b, d), flatness(d, c, a)) <= f) continue;
+      tri.flip(t, j);
+      ++flips;
+    }
+    total += flips;
+    if (flips == 0) break;
+  }
+  return total;
+}
+
+}  // namespace amesh::gen

@@ -114,6 +114,12 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps);
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
                       int max_rounds);
 
+// Triangles flat to rounding (as a reader computes the area from the coordinates, in the stored
+// vertex order: zero, negative, or below 1e-10 of the longest edge squared, though positive to
+// the exact predicates) are flipped across their longest edge when that makes both triangles
+// less flat. Run last. Returns the flips.
+int flip_flat_triangles(Tri& tri, int max_sweeps);
+
 // Metric2::length(u), computed the same way (sqrt of the clamped quadratic form) but inline:
 // the hot loops below call it millions of times, and across translation units it is a call.
 inline double metric_length(const Metric2& m, Vec2 u) {

@@ -536,6 +536,33 @@ TEST(Adapt, CrossIsMirrorSymmetric) {
   }
 }
 
+// A metric whose directions turn with the radius (20 rad per unit, 0.002 x 0.05): chains of
+// points along the eigenvectors gave a triangle positive to the exact predicates but of zero
+// area as a reader computes it from the written doubles (evaluate.py calls such a mesh
+// invalid). The last pass flips such triangles away. Observed (a driver built outside CMake,
+// whose cos/sin round the metric differently): one zero-area triangle in 24167 vertices before
+// that pass, smallest area 8.9e-8 after; FlipFlat.* tests the pass itself.
+TEST(Adapt, NoTriangleIsFlatToAFloatingPointReader) {
+  auto f = std::make_shared<test::FnField>([](Vec2 p) {
+    const double a = 20 * std::hypot(p.x - 0.5, p.y - 0.5);
+    const Vec2 n{std::cos(a), std::sin(a)}, t{-n.y, n.x};
+    const double hn = 0.002, ht = 0.05;
+    return Metric2::from_sym(Sym2{n.x * n.x / (hn * hn) + t.x * t.x / (ht * ht),
+                                  n.x * n.y / (hn * hn) + t.x * t.y / (ht * ht),
+                                  n.y * n.y / (hn * hn) + t.y * t.y / (ht * ht)});
+  });
+  auto r = adapt({Domain::unit_square(), f});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  const auto& m = r->mesh;
+  int flat = 0;
+  for (const auto& t : m.tri) {
+    const Vec2 a = m.xy[t[0]], b = m.xy[t[1]], c = m.xy[t[2]];
+    flat += (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x) <= 0 ? 1 : 0;
+  }
+  EXPECT_EQ(flat, 0);
+}
+
 // Where the metric cannot be met the result says so: how many edges are longer than 2 and
 // where the longest is. Here a band 1e-3 wide across the square with a normal size 2500x
 // smaller than outside it (a jump, no gradation): observed 21 edges above 2, the longest 20.7

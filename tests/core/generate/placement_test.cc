@@ -308,3 +308,32 @@ TEST(Placement, RepeatedPlacementIsTheSameWithoutWalkingAgain) {
 
 }  // namespace
 }  // namespace amesh
+
+namespace amesh {
+namespace {
+
+// A triangle positive to the exact predicates but flat as a reader computes its area from the
+// doubles (b one rounding step off the diagonal a-c): flipped across its longest edge.
+TEST(FlipFlat, FlipsATriangleFlatToRounding) {
+  gen::Tri tri;
+  const Metric2 m = Metric2::isotropic(0.1);
+  const Index a = tri.add_vertex({0, 0}, m, {}, 0), d = tri.add_vertex({1, 0}, m, {}, 0);
+  const Index c = tri.add_vertex({1, 1}, m, {}, 0);
+  const Index b = tri.add_vertex({0.5, std::nextafter(0.5, 1.0)}, m, {}, 0);
+  const Index t0 = tri.add_triangle(a, d, c), t1 = tri.add_triangle(a, c, b);
+  tri.nbr[t0][1] = t1;  // across c-a (opposite d)
+  tri.nbr[t1][2] = t0;  // across a-c (opposite b)
+  ASSERT_GT(geometry::orient2d(tri.xy[a], tri.xy[c], tri.xy[b]), 0);
+  EXPECT_EQ(gen::flip_flat_triangles(tri, 4), 1);
+  for (Index t : {t0, t1}) {
+    const auto& v = tri.v[t];
+    const Vec2 p = tri.xy[v[0]], q = tri.xy[v[1]], r = tri.xy[v[2]];
+    EXPECT_GT((q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x), 0.4) << t;
+    EXPECT_GE(tri.vertex_index(t, b), 0);
+    EXPECT_GE(tri.vertex_index(t, d), 0);
+  }
+  EXPECT_EQ(gen::flip_flat_triangles(tri, 4), 0);  // nothing flat left
+}
+
+}  // namespace
+}  // namespace amesh
