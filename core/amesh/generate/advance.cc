@@ -323,6 +323,16 @@ class Inserter {
   std::uint32_t vcall_ = 0;
 };
 
+// A live triangle with the edge {a, b} (found in a's ring, which `ring` is left holding), or
+// kNone when the edge is gone.
+Index triangle_with_edge(const Tri& tri, Index a, Index b, std::vector<Index>& ring) {
+  ring.clear();
+  tri.ring(a, ring);
+  for (Index r : ring)
+    if (tri.edge_index(r, a, b) >= 0) return r;
+  return kNone;
+}
+
 struct FrontEdge {
   Index a, b;  // the triangle to advance into is on the left of a -> b
   Index t;
@@ -738,15 +748,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
       }
       if (ctx.cancelled(256)) return cancelled("cancelled while filling");
       // The edge may be gone after earlier splits and flips.
-      ring.clear();
-      tri.ring(e.a, ring);
-      Index t = kNone;
-      for (Index r : ring) {
-        if (tri.edge_index(r, e.a, e.b) >= 0) {
-          t = r;
-          break;
-        }
-      }
+      const Index t = triangle_with_edge(tri, e.a, e.b, ring);
       if (t == kNone) continue;
       // Metric midpoint along the edge (equal metric length on both halves).
       LocateHint h = tri.hint[e.a];
@@ -905,15 +907,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
     int round_added = 0;
     for (const Long& e : longs) {
       if (tri.num_vertices() >= ctx.options().max_vertices || ctx.cancelled(256)) return added;
-      ring.clear();
-      tri.ring(e.a, ring);
-      Index t = kNone;
-      for (Index r : ring) {
-        if (tri.edge_index(r, e.a, e.b) >= 0) {
-          t = r;
-          break;
-        }
-      }
+      const Index t = triangle_with_edge(tri, e.a, e.b, ring);
       if (t == kNone) continue;  // gone after earlier splits
       // The point at half the edge's field length, else at a third from either end; closer to
       // other vertices than the fill allows, since a long edge is the worse defect.

@@ -30,18 +30,9 @@ inline bool tri_ok(const Mesh& m, Index t) {
   return vertex_ok(m, v[0]) && vertex_ok(m, v[1]) && vertex_ok(m, v[2]);
 }
 
-// Barycentric coordinates of p in triangle t (known to contain p): sub-areas relative to p,
-// zeroed where the exact orientation is 0, normalised by their sum (so they sum to 1).
-Location inside_location(const Mesh& m, Index t, Vec2 p) {
-  const auto& v = m.tri[t];
-  const Vec2 a = m.xy[v[0]];
-  const Vec2 b = m.xy[v[1]];
-  const Vec2 c = m.xy[v[2]];
-  double w[3] = {cross(b - p, c - p), cross(c - p, a - p), cross(a - p, b - p)};
-  const Vec2 e[3][2] = {{b, c}, {c, a}, {a, b}};
-  for (int j = 0; j < 3; ++j) {
-    w[j] = orient2d(e[j][0], e[j][1], p) == 0 ? 0.0 : std::max(0.0, w[j]);
-  }
+// The location in t of p with non-negative sub-area weights w: normalised by their sum (the
+// centroid when they are all zero or not finite).
+Location location_from_weights(Index t, Vec2 p, const double (&w)[3]) {
   const double s = w[0] + w[1] + w[2];
   Location loc;
   loc.triangle = t;
@@ -55,6 +46,21 @@ Location inside_location(const Mesh& m, Index t, Vec2 p) {
   return loc;
 }
 
+// Barycentric coordinates of p in triangle t (known to contain p): sub-areas relative to p,
+// zeroed where the exact orientation is 0, normalised by their sum (so they sum to 1).
+Location inside_location(const Mesh& m, Index t, Vec2 p) {
+  const auto& v = m.tri[t];
+  const Vec2 a = m.xy[v[0]];
+  const Vec2 b = m.xy[v[1]];
+  const Vec2 c = m.xy[v[2]];
+  double w[3] = {cross(b - p, c - p), cross(c - p, a - p), cross(a - p, b - p)};
+  const Vec2 e[3][2] = {{b, c}, {c, a}, {a, b}};
+  for (int j = 0; j < 3; ++j) {
+    w[j] = orient2d(e[j][0], e[j][1], p) == 0 ? 0.0 : std::max(0.0, w[j]);
+  }
+  return location_from_weights(t, p, w);
+}
+
 // inside_location() for p known strictly inside t (no orientation is 0): the same figures
 // without the three orientations that only zero the weights of edges through p.
 Location strict_location(const Mesh& m, Index t, Vec2 p) {
@@ -64,17 +70,7 @@ Location strict_location(const Mesh& m, Index t, Vec2 p) {
   const Vec2 c = m.xy[v[2]];
   double w[3] = {cross(b - p, c - p), cross(c - p, a - p), cross(a - p, b - p)};
   for (double& x : w) x = std::max(0.0, x);
-  const double s = w[0] + w[1] + w[2];
-  Location loc;
-  loc.triangle = t;
-  if (s > 0.0 && std::isfinite(s)) {
-    loc.bary = {w[0] / s, w[1] / s, w[2] / s};
-  } else {
-    loc.bary = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
-  }
-  loc.nearest_triangle = t;
-  loc.nearest_point = p;
-  return loc;
+  return location_from_weights(t, p, w);
 }
 
 // Exact scan of every triangle; then, for points outside, the nearest boundary point.
