@@ -16,7 +16,6 @@ constexpr double kTooClose = 0.7071;  // candidates closer than this to a vertex
 constexpr double kMerge = 0.5;        // candidates from one vertex closer than this are merged
 constexpr double kEdgeClose = 0.45;   // ... and closer than this to a constrained edge rejected
 constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal is kept
-constexpr double kFillSplit = 1.8;    // fill-in splits edges longer than this
 constexpr double kQuickClose =
     0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement

@@ -95,6 +95,13 @@ class KeySet {
   std::size_t size_ = 0;
 };
 
+// The fill splits edges longer than this in the metric (by their vertex metrics, or measured
+// along the edge where those may hide a fine zone); flip_long_edges() uses it too. Halves of a
+// split edge are >= 0.85. 1.8 left triangles with every edge near 1.7 where fronts met, and
+// their P1 error at 1.7^2 ~ 2.9 times that of a unit edge (chi: L-inf 0.0054 at 1.8, 0.0047 at
+// 1.7, 0.0042 at 1.6 with 4.7% more vertices and more obtuse angles).
+inline constexpr double kFillSplit = 1.7;
+
 // `measured` (optional) remembers the edges already measured by quadrature across calls, so an
 // edge that survives from one call to the next is not measured again.
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,

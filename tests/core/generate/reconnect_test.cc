@@ -365,9 +365,9 @@ int flip_long_edges_every_triangle(Tri& tri, gen::Context& ctx, int max_sweeps) 
         const Index u = tri.nbr[t][j];
         if (u == kNone || tri.constrained(t, j)) continue;
         const Index b = tri.v[t][gen::next3(j)], c = tri.v[t][gen::prev3(j)];
-        if (!gen::vertex_edge_longer(tri, b, c, 1.8)) continue;
+        if (!gen::vertex_edge_longer(tri, b, c, gen::kFillSplit)) continue;
         const double l = measured(b, c);
-        if (l <= 1.8) continue;
+        if (l <= gen::kFillSplit) continue;
         const Index a = tri.v[t][j], d = tri.v[u][tri.nbr_index(u, t)];
         if (!tri.flippable(t, j) || measured(a, d) >= l) continue;
         tri.flip(t, j);
