@@ -51,16 +51,21 @@ def bands(V, T, Q, case):
         rows.append((lo, hi, 100.0 * z.mean(), 100.0 * ok[z].mean() if z.any() else float("nan"),
                      100.0 * (z & ~ok).sum() / len(ok)))
     bound = 100.0 - 100.0 * (rs < R_DIAGONAL).mean() / 3.0
-    return 100.0 * ok.mean(), len(ok), rows, bound
+    lo = rs < R_DIAGONAL
+    split = (100.0 * lo.mean(), 100.0 * ok[lo].mean() if lo.any() else float("nan"),
+             100.0 * ok[~lo].mean() if (~lo).any() else float("nan"))
+    return 100.0 * ok.mean(), len(ok), rows, bound, split
 
 
 def print_bands(V, T, Q, case):
-    pct, n, rows, bound = bands(V, T, Q, case)
+    pct, n, rows, bound, split = bands(V, T, Q, case)
     print(f"aligned within 10 deg: {pct:.1f}% of {n} anisotropic edges (r >= 2)")
     print("| r band | % of anisotropic edges | % aligned in band | misses (points of the total) |")
     print("|---|---|---|---|")
     for lo, hi, share, al, miss in rows:
         print(f"| [{lo:g}, {hi:.3g}) | {share:.1f} | {al:.1f} | {miss:.1f} |")
+    print(f"r < {R_DIAGONAL:.2f}: {split[0]:.1f}% of the edges, {split[1]:.1f}% of them aligned;"
+          f" r >= {R_DIAGONAL:.2f}: {split[2]:.1f}% aligned")
     print(f"rough bound for triangles (a third of the edges with r < {R_DIAGONAL:.2f} are diagonals):"
           f" {bound:.1f}%")
 
