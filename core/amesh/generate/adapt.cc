@@ -142,17 +142,18 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   clock.lap("triangulate");
 
   gen::AdvanceStats stats;
-  AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats));
+  // Edges measured along the field already (the placements' walks, the fill's quadratures).
+  gen::KeySet measured;
+  AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, nullptr, &measured));
   clock.lap("insert");
   // Where fronts met, or a fine zone lies inside coarse triangles, split the long edges and
   // advance again from the new points (a few rounds).
   std::vector<Index> seeds;
-  gen::KeySet measured;
   for (int round = 0; round < 4; ++round) {
     seeds.clear();
     AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured));
     if (seeds.empty() || round == 3) break;
-    AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds));
+    AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds, &measured));
   }
   clock.lap("fill");
   stats.flips += gen::reconnect_all(tri, 8);

@@ -93,6 +93,7 @@ struct Candidate {
   Index source;  // vertex it was placed from (kNone: edge midpoint)
   Index near_tri;
   int count = 1;
+  bool walked = false;  // p is the end of the source's measured walk (not a merge of several)
 };
 
 }  // namespace
@@ -445,7 +446,8 @@ class FrontQueue {
 
 }  // namespace
 
-Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vector<Index>* seeds) {
+Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vector<Index>* seeds,
+                     KeySet* walked) {
   const AdaptOptions& opt = ctx.options();
   const bool ap = opt.placement == Placement::kAdvancingPoint;
   KeySet used;
@@ -477,6 +479,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   std::vector<Index> fresh;
   PlacedDirections dirs;
   std::vector<std::pair<std::int64_t, Index>> born;  // generation and source of each vertex
+  std::vector<std::pair<Index, Index>> walked_from;  // this generation's (point, source) walked
+  std::vector<Index> moved;                          // this generation's merged (moved) points
   while (!front.empty()) {
     ++stats.generations;
     if (ctx.cancelled(1)) return cancelled("cancelled while advancing the front");
@@ -550,7 +554,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
           LocateHint h = tri.hint[src];
           Placement1 pl = place_point(ctx, tri.xy[src], tri.met[src], tri.lm[src], h,
                                       normalized(nsum), 1.0, opt.aligned);
-          cands.push_back({pl.p, src, requests[k].t});
+          cands.push_back({pl.p, src, requests[k].t, 1, true});
         }
         i = j;
       }
@@ -575,6 +579,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
             if (ms.length(c.p * (1.0 / c.count) - cands[k].p) < kMerge) {
               c.p += cands[k].p;
               ++c.count;
+              c.walked = false;
               absorbed = true;
               break;
             }
@@ -593,6 +598,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       cands.swap(merged);
     }
     fresh.clear();
+    walked_from.clear();
     for (const Candidate& c : cands) {
       if (tri.num_vertices() >= opt.max_vertices) {
         return resource_exhausted("mesh reached max_vertices = " +
@@ -609,6 +615,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
         ++stats.inserted;
         if (static_cast<std::size_t>(x) >= born.size()) born.resize(2 * x + 16, {-1, kNone});
         born[static_cast<std::size_t>(x)] = {stats.generations, c.source};
+        if (walked && c.walked) walked_from.push_back({x, c.source});
       } else if (c.source != kNone) {
         // Too close to a point of this generation from another vertex: both become their
         // midpoint, whichever came first (so mirror images of a symmetric input are merged
@@ -617,9 +624,20 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
         if (y != kNone && static_cast<std::size_t>(y) < born.size() &&
             born[static_cast<std::size_t>(y)].first == stats.generations &&
             born[static_cast<std::size_t>(y)].second != c.source) {
-          if (ins.try_move(y, (tri.xy[y] + c.p) * 0.5)) ++stats.merged;
+          if (ins.try_move(y, (tri.xy[y] + c.p) * 0.5)) {
+            ++stats.merged;
+            moved.push_back(y);
+          }
         }
       }
+    }
+    if (walked) {
+      std::sort(moved.begin(), moved.end());
+      for (const auto& [x, src] : walked_from) {
+        if (!std::binary_search(moved.begin(), moved.end(), x))
+          walked->insert(edge_key(std::min(x, src), std::max(x, src)));
+      }
+      moved.clear();
     }
     next_front.clear();
     collect_front(tri, fresh, used, next_front, ring, done);

@@ -40,9 +40,13 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
                        LocateHint& hint, Vec2 n, double target, bool aligned);
 
+class KeySet;
 // Advances from the boundary edges, or (seeds given) from the active edges around those vertices.
+// `walked` (optional) receives the keys of the edges (source, point) whose metric length the
+// placement's walk measured (points not merged nor moved), so that the fill does not measure
+// them again.
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
-                     const std::vector<Index>* seeds = nullptr);
+                     const std::vector<Index>* seeds = nullptr, KeySet* walked = nullptr);
 // Splits edges longer than ~1.45 in the metric at their metric midpoint (vertex metrics, and on
 // the first pass, when measure_hidden, a quadrature of the field for edges near unit so that a
 // fine zone between vertices is found); appends the new vertices to *inserted when given.
