@@ -734,11 +734,14 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         const bool measure = measure_hidden && pass == 0;
         if (!measure && !vertex_edge_longer(tri, a, b, kFillSplit)) continue;
         double l = vertex_edge_length(tri, a, b);
-        if (measure && l > 0.6 && l <= kFillSplit &&
-            (!measured || measured->insert(edge_key(std::min(a, b), std::max(a, b))))) {
+        const std::uint64_t key = edge_key(std::min(a, b), std::max(a, b));
+        if (measure && l > 0.6 && l <= kFillSplit && (!measured || measured->insert(key))) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
-          l = std::max(l, edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4));
+          const double l4 = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4);
+          // The repair's first screen of this edge would measure the same.
+          if (measured && l4 < kRepairScreen) measured->insert(screened_key(key));
+          l = std::max(l, l4);
         }
         if (l > kFillSplit) longs.push_back({l, a, b});
       }
@@ -865,7 +868,6 @@ namespace amesh::gen {
 
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
                       int max_rounds) {
-  constexpr double kRepair = 1.9;  // below the report's 2.0, with room for its rounding
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -912,10 +914,13 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         }
         LocateHint h = tri.hint[a];
         // Four points first (two missed a fine zone between them): an edge that far below the
-        // threshold there is not measured again.
-        if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4) < 0.75 * kRepair) continue;
+        // threshold there is not measured again. (The fill's measure, when it took one below
+        // the screen, is that of these four points.)
+        if (measured && measured->contains(screened_key(edge_key(std::min(a, b), std::max(a, b)))))
+          continue;
+        if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4) < kRepairScreen) continue;
         const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
-        if (l > kRepair) longs.push_back({l, a, b});
+        if (l > kRepairLong) longs.push_back({l, a, b});
       }
     }
     if (longs.empty()) break;

@@ -47,9 +47,6 @@ class KeySet;
 // them again.
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
                      const std::vector<Index>* seeds = nullptr, KeySet* walked = nullptr);
-// Splits edges longer than ~1.45 in the metric at their metric midpoint (vertex metrics, and on
-// the first pass, when measure_hidden, a quadrature of the field for edges near unit so that a
-// fine zone between vertices is found); appends the new vertices to *inserted when given.
 // Key of the directed edge a -> b (use (min, max) for an undirected one).
 inline std::uint64_t edge_key(Index a, Index b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
@@ -106,6 +103,19 @@ class KeySet {
 // 1.7, 0.0042 at 1.6 with 4.7% more vertices and more obtuse angles).
 inline constexpr double kFillSplit = 1.7;
 
+// repair_long_edges() splits the edges measured (8-point quadrature) above kRepairLong; an edge
+// whose 4-point measure is below kRepairScreen is not measured at 8 points.
+inline constexpr double kRepairLong = 1.9;  // below the report's 2.0, with room for its rounding
+inline constexpr double kRepairScreen = 0.75 * kRepairLong;
+// The key that marks, in a set of measured edges, an edge (key edge_key(min, max)) whose
+// 4-point measure was below kRepairScreen. (Bit 62: vertex indices stay below 2^30; bit 63 marks
+// the fill's triangle keys.)
+inline std::uint64_t screened_key(std::uint64_t edge) { return edge | (std::uint64_t{1} << 62); }
+
+// Splits edges longer than kFillSplit in the metric at their metric midpoint (vertex metrics,
+// and on the first pass, when measure_hidden, a 4-point quadrature of the field for edges near
+// unit so that a fine zone between vertices is found); appends the new vertices to *inserted
+// when given.
 // `measured` (optional) remembers the edges already measured by quadrature across calls, so an
 // edge that survives from one call to the next is not measured again.
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
