@@ -6,6 +6,8 @@
 #include "amesh/generate/reconnect.h"
 #include "amesh/geometry/predicates.h"
 
+#include <climits>
+
 namespace amesh::gen {
 namespace {
 
@@ -19,6 +21,13 @@ constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal 
 constexpr double kQuickClose =
     0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
+// The fill's check of a triangle's centroid metric (once per triangle): a hidden fine spot when
+// an edge is longer there than kFillSplit and kHidden times its length by the vertex metrics;
+// a hole in the point set when every edge is longer there than kHoleEdge and the centroid is
+// at least kHole from each vertex.
+constexpr double kHidden = 1.2;
+constexpr double kHoleEdge = 1.3;
+constexpr double kHole = 0.8;
 
 bool triangle_large(const Tri& tri, Index t) {
   const auto& v = tri.v[t];
@@ -411,17 +420,21 @@ class PlacedDirections {
 // staggered: a seam of triangles near 180 degrees (diag: 2.2% of angles above 120 before, 0.2%).
 class FrontQueue {
  public:
-  void push(const Tri& tri, const FrontEdge& f) {
+  // `parent`: the level of the generation whose points made f (INT_MAX: none).
+  void push(const Tri& tri, const FrontEdge& f, int parent = INT_MAX) {
     const Vec2 n = normalized(perp(tri.xy[f.b] - tri.xy[f.a]));
     const double l2 = std::max(tri.met[f.a].length2(n), tri.met[f.b].length2(n));
     // h = l2^-1/2, log2 h = -0.5 log2 l2
     const double level = std::floor(-0.5 * std::log2(std::max(l2, 1e-300)) * kLevelsPerOctave);
-    const int i = static_cast<int>(std::clamp(level, -kOffset + 0.0, kOffset - 1.0)) + kOffset;
+    int i = static_cast<int>(std::clamp(level, -kOffset + 0.0, kOffset - 1.0)) + kOffset;
+    if (parent < INT_MAX - kCarry) i = std::min(i, parent + kCarry);
     buckets_[static_cast<std::size_t>(i)].push_back(f);
     ++size_;
     first_ = std::min(first_, static_cast<std::size_t>(i));
   }
   bool empty() const { return size_ == 0; }
+  // The level pop_finest() last moved out.
+  int last_popped() const { return static_cast<int>(popped_); }
   // Moves the finest non-empty level into *out (empty when the queue is). Only that level: a
   // window of the levels up to an octave above it moved the fronts more in step and brought
   // the seams back (diag: 0.2% of angles above 120 degrees with none, 0.8% with a quarter
@@ -432,16 +445,27 @@ class FrontQueue {
       if (buckets_[first_].empty()) continue;
       out->swap(buckets_[first_]);
       size_ -= out->size();
+      popped_ = first_;
       return;
     }
   }
 
  private:
   static constexpr double kLevelsPerOctave = 16;
+  // A front edge is queued no coarser than kCarry levels (3 octaves) above the generation that
+  // made it. Past the finest point of a feature (a shock's core) the steps grow, and by its
+  // own level alone the front that crossed it stopped there; the front from the other side
+  // then came all the way to the core and the two met in it with their columns staggered.
+  // Angles above 120 degrees without -> with the carry: straight Gaussian shock (hn = 1e-4)
+  // 4.7 -> 2.4%, a curved one around a hole (hn = 2e-3) 2.9 -> 1.5%, (hn = 5e-4) 3.8 -> 2.5%,
+  // diag 0.26 -> 0.16%; but chi 3.1 -> 3.5% and chi on an L-shape 3.1 -> 4.1%. Carrying less
+  // far (1/16 to 2 octaves) let fronts run along chi's curved layers (chi: 4.1-6.1%).
+  static constexpr int kCarry = 3 * static_cast<int>(kLevelsPerOctave);
   static constexpr int kOffset = 16 * 64;  // sizes from 2^-64 to 2^64
   std::vector<std::vector<FrontEdge>> buckets_ = std::vector<std::vector<FrontEdge>>(2 * kOffset);
   std::size_t size_ = 0;
   std::size_t first_ = 2 * kOffset;
+  std::size_t popped_ = 0;
 };
 
 }  // namespace
@@ -641,7 +665,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
     }
     next_front.clear();
     collect_front(tri, fresh, used, next_front, ring, done);
-    for (const FrontEdge& f : next_front) queue.push(tri, f);
+    const int parent = queue.last_popped();
+    for (const FrontEdge& f : next_front) queue.push(tri, f, parent);
     queue.pop_finest(&front);
     ctx.progress("insert", 0.0, tri.num_vertices());
   }
@@ -716,13 +741,21 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         const Vec2 c = (tri.xy[v[0]] + tri.xy[v[1]] + tri.xy[v[2]]) * (1.0 / 3.0);
         LocateHint h = tri.hint[v[0]];
         const Metric2 mc = ctx.metric(c, h);
-        double worst = 0;
+        double worst = 0, shortest = INFINITY, nearest = INFINITY;
         for (int j = 0; j < 3; ++j) {
           const Index a = v[next3(j)], b = v[prev3(j)];
           const double lc = mc.length(tri.xy[b] - tri.xy[a]);
-          if (lc > kFillSplit && lc > 1.5 * vertex_edge_length(tri, a, b))
+          if (lc > kFillSplit && lc > kHidden * vertex_edge_length(tri, a, b))
             worst = std::max(worst, lc);
+          shortest = std::min(shortest, lc);
+          nearest = std::min(nearest, mc.length(c - tri.xy[v[j]]));
         }
+        // Or a hole in the point set, in the centroid's metric: every edge long and the
+        // centroid far from all three vertices. Where the vertex metrics disagree (a front
+        // meeting the boundary, two layers crossing) no edge is long enough by them to split,
+        // and such triangles held chi's largest P1 errors (0.0050-0.0053; edges 1.5-1.8 at
+        // the centroid).
+        if (shortest > kHoleEdge && nearest >= kHole) worst = std::max(worst, shortest);
         if (worst > 0) centres.push_back({worst, c, v[0]});
       }
       for (int j = 0; j < 3; ++j) {

@@ -503,6 +503,58 @@ TEST(Adapt, FinestFrontsFirstLeaveNoSeamInALayer) {
   EXPECT_LE(r->mesh.num_vertices(), 365);
 }
 
+// A straight Gaussian shock (size 1e-4 across at its core, 0.1 elsewhere, width 0.005) crossed
+// by the fronts from both sides of the square. By their own sizes alone, the front that crossed
+// the core first stopped just past it (its steps grow there) and the other came all the way to
+// the core: they met in it with their columns staggered, 4.7% of the angles above 120 degrees.
+// A front edge is now queued no coarser than 3 octaves above the generation that made it, and
+// the first front carries on out of the core. Observed: 2.4%, 1.5% above 160 (3.3% before).
+TEST(Adapt, FrontsMeetOutsideAShocksCore) {
+  auto f = std::make_shared<test::FnField>([](Vec2 p) {
+    const Vec2 n = normalized(Vec2{-0.4, 1.0});
+    const double dd = p.y - 0.3 - 0.4 * p.x;
+    const double hn = 1e-4 + (0.1 - 1e-4) * (1 - std::exp(-(dd / 0.005) * (dd / 0.005)));
+    const Vec2 t{-n.y, n.x};
+    const double a = 1 / (hn * hn), b = 1 / (0.1 * 0.1);
+    return Metric2::from_sym(Sym2{a * n.x * n.x + b * t.x * t.x, a * n.x * n.y + b * t.x * t.y,
+                                  a * n.y * n.y + b * t.y * t.y});
+  });
+  auto r = adapt({Domain::unit_square(), f});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  ::testing::Test::RecordProperty("shock_pct_gt120", std::to_string(r->report.angles.pct_gt120));
+  EXPECT_LE(r->report.angles.pct_gt120, 3.5);
+  EXPECT_LE(r->report.angles.pct_gt160, 2.5);
+  EXPECT_LE(r->report.edge_length.max, 2.0);
+}
+
+// P1 interpolation error of chi's function on its mesh, as ../shared/eval/interp_error.py
+// computes it (a level-8 barycentric lattice per triangle). The largest errors were in
+// triangles with every edge near 1.7 where fronts met (the fill split only edges above 1.8:
+// L-inf 0.0054), then in holes of the point set that the vertex metrics do not show: a front
+// meeting the side, the two layers crossing (edges 1.5-1.8 in the centroid's metric, 0.0053).
+// Observed: 0.0045 (target 0.005).
+TEST(Adapt, ChiInterpolationErrorStaysWithinTarget) {
+  auto r = adapt({Domain::unit_square(), analytic("chi")});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  auto fn = analytic_function("chi");
+  ASSERT_TRUE(fn.has_value());
+  const Mesh& m = r->mesh;
+  std::vector<double> fv(m.xy.size());
+  for (std::size_t i = 0; i < m.xy.size(); ++i) fv[i] = (*fn)(m.xy[i]);
+  double linf = 0;
+  for (const auto& t : m.tri) {
+    for (int i = 0; i <= 8; ++i)
+      for (int j = 0; j <= 8 - i; ++j) {
+        const double b1 = i / 8.0, b2 = j / 8.0, b0 = 1 - b1 - b2;
+        const Vec2 x = m.xy[t[0]] * b0 + m.xy[t[1]] * b1 + m.xy[t[2]] * b2;
+        linf = std::max(linf, std::abs((*fn)(x) - (b0 * fv[t[0]] + b1 * fv[t[1]] + b2 * fv[t[2]])));
+      }
+  }
+  ::testing::Test::RecordProperty("chi_linf", std::to_string(linf));
+  EXPECT_LE(linf, 0.005);
+}
+
 // Candidates are checked against every vertex within reach in the metric, not only those a
 // fixed number of triangles away: with the fine zones meshed first a point can fall into a
 // long triangle not yet refined, and columns of near-duplicates 0.01 apart appeared (circle).
