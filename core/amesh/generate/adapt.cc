@@ -156,7 +156,9 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
     AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds, &measured));
   }
   clock.lap("fill");
-  stats.flips += gen::reconnect_all(tri, 8);
+  ctx.progress("reconnect", 0.0, tri.num_vertices());
+  const auto poll = [&ctx] { return ctx.cancelled(1); };
+  stats.flips += gen::reconnect_all(tri, 8, poll);
   stats.flips += gen::flip_long_edges(tri, ctx, 4);
   // Flat triangles first, so that the edges their flips make long are split by the repair;
   // again last, since a flat triangle is worse than a long edge.
@@ -165,11 +167,12 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
     stats.flips += gen::flip_long_edges(tri, ctx, 4);
     stats.flips += gen::flip_flat_triangles(tri, 4);
   }
+  if (ctx.was_cancelled()) return cancelled("cancelled while reconnecting");
   clock.lap("reconnect");
   if (options.smoothing) {
     ctx.progress("smooth", 0.0, tri.num_vertices());
     AMESH_RETURN_IF_ERROR(gen::smooth(tri, ctx));
-    gen::reconnect_all(tri, 8);
+    gen::reconnect_all(tri, 8, poll);
     clock.lap("smooth");
   }
   if (ctx.cancelled(1)) return cancelled("cancelled");

@@ -732,6 +732,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     const Index n_scan = partial ? static_cast<Index>(cand.size()) : tri.num_tri_slots();
     for (Index it = 0; it < n_scan; ++it) {
       const Index t = partial ? cand[static_cast<std::size_t>(it)] : it;
+      if (ctx.cancelled(4096)) return cancelled("cancelled while filling");
       if (!tri.alive[t]) continue;
       if (measure_hidden && pass == 0 && centre_unchecked(t)) {
         // A fine zone inside the triangle that its edges' quadrature misses (a spot smaller
@@ -863,6 +864,7 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
       } else if (t >= tri.num_tri_slots()) {
         break;
       }
+      if (ctx.cancelled(4096)) return total + flips;
       if (!tri.alive[t]) continue;
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];
@@ -931,6 +933,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
     fresh.clear();
     KeySet seen;
     for (Index t : cand) {
+      if (ctx.cancelled(4096)) return added;
       if (!tri.alive[t]) continue;
       for (int j = 0; j < 3; ++j) {
         const Index u = tri.nbr[t][j];

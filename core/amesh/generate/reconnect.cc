@@ -88,7 +88,7 @@ int reconnect_from(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budg
   return propagate(tri, stack, budget, [](Index, Index) {});
 }
 
-int reconnect_all(Tri& tri, int max_sweeps) {
+int reconnect_all(Tri& tri, int max_sweeps, const std::function<bool()>& cancelled) {
   int total = 0;
   std::vector<std::pair<Index, int>> stack;
   // should_flip(t, j) depends only on t and its neighbour across j (vertices, neighbours,
@@ -115,6 +115,7 @@ int reconnect_all(Tri& tri, int max_sweeps) {
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     int flips = 0;
     for (Index t = 0; t < nt; ++t) {
+      if (cancelled && (t & 4095) == 4095 && cancelled()) return total + flips;
       if (!tri.alive[t]) continue;
       if (unchanged_since_check(t)) continue;
       bool flipped = false;

@@ -7,6 +7,7 @@
 // loop has a budget, so reconnection always terminates.
 #pragma once
 
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -22,7 +23,9 @@ bool should_flip(const Tri& tri, Index t, int j);
 int reconnect_from(Tri& tri, std::vector<std::pair<Index, int>>& stack, int budget);
 
 // Sweeps every interior edge of the live triangles until no flip improves (or max_sweeps).
-int reconnect_all(Tri& tri, int max_sweeps);
+// `cancelled` (optional) is polled every few thousand triangles; when it answers true the
+// sweep stops there (the triangulation stays valid).
+int reconnect_all(Tri& tri, int max_sweeps, const std::function<bool()>& cancelled = {});
 
 // Largest metric angle (radians) of triangle (a, b, c) under metric m.
 double max_metric_angle(const Metric2& m, Vec2 a, Vec2 b, Vec2 c);

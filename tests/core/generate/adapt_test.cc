@@ -690,10 +690,9 @@ TEST(Adapt, CancellationIsPrompt) {
 TEST(Adapt, PollsTheCancelPredicateOften) {
   // The longest stretch of generator work (CPU time of this thread) without a poll, and from
   // the last poll to the return, without the report (compute_quality, run after the last poll
-  // and on worker threads, is not cancellable). Observed on 63k vertices: 25 ms CPU between polls,
-  // 8-10 ms of tail; on 250k vertices (h = 0.002, not run here): 138 ms between polls and 362
-  // ms of tail with the report (wall clock), growing with the mesh: the final reconnect_all and
-  // compute_quality are not polled.
+  // and on worker threads, is not cancellable). Observed on 63k vertices: 120-210 ms CPU between
+  // polls while the final passes (reconnect_all, flip_long_edges, the fill's and the repair's
+  // scans) did not poll; 28-37 ms since they do, 3-4 ms of tail.
   const Domain d = Domain::unit_square();
   auto f = analytic("uniform", {{"h", 0.004}});
   AdaptOptions opt;
