@@ -185,6 +185,39 @@ bool strictly_inside(const Mesh& m, Index t, Vec2 p) {
          positive(a, b, p);
 }
 
+// strictly_inside(m, t, p) and then *out = strict_location(m, t, p), the same answers with the
+// three sub-areas computed once: each is decided by orient2d's first filter where it can (a
+// certain sign of each is the exact one: all positive is strictly inside, hence inside the
+// box and finite; one negative is outside), and only undecided ones go the exact way.
+bool strict_locate(const Mesh& m, Index t, Vec2 p, Location* out) {
+  if (!tri_ok(m, t)) return false;
+  const auto& v = m.tri[t];
+  const Vec2 a = m.xy[v[0]], b = m.xy[v[1]], c = m.xy[v[2]];
+  constexpr double kEps = 0x1p-53;
+  constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
+  const Vec2 pa = a - p, pb = b - p, pc = c - p;
+  double w[3] = {cross(pb, pc), cross(pc, pa), cross(pa, pb)};
+  const double sum[3] = {std::abs(pb.x * pc.y) + std::abs(pb.y * pc.x),
+                         std::abs(pc.x * pa.y) + std::abs(pc.y * pa.x),
+                         std::abs(pa.x * pb.y) + std::abs(pa.y * pb.x)};
+  bool sure = true;
+  for (int k = 0; k < 3; ++k) {
+    if (!(sum[k] > 1e-280 && sum[k] <= std::numeric_limits<double>::max()) ||
+        !(std::abs(w[k]) > kErrBoundA * sum[k])) {
+      sure = false;
+    } else if (w[k] < 0) {
+      return false;
+    }
+  }
+  if (!sure) {
+    if (!strictly_inside(m, t, p)) return false;
+    *out = strict_location(m, t, p);
+    return true;
+  }
+  *out = location_from_weights(t, p, w);
+  return true;
+}
+
 bool has_walk_adjacency(const Mesh& mesh) {
   return mesh.tri_nbr.size() == mesh.tri.size() && mesh.tri_nbr_edge.size() == mesh.tri.size();
 }
@@ -321,13 +354,13 @@ Location Locator::locate(const Mesh& mesh, Vec2 p, Index hint) const {
   // outside, are left to the walk and the search below (which decide those ties).
   // (On the box's sides, p is strictly inside no triangle: boundary points go to the walk.)
   const bool inside_box = p.x > lo_.x && p.x < hi_.x && p.y > lo_.y && p.y < hi_.y;
-  if (inside_box && strictly_inside(mesh, hint, p)) return strict_location(mesh, hint, p);
+  if (inside_box && strict_locate(mesh, hint, p, &loc)) return loc;
   int ci, cj;
   const std::size_t c = cell_of(p, ci, cj);
   if (inside_box) {
     for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
       const Index t = tri_list_[k];
-      if (t != hint && strictly_inside(mesh, t, p)) return strict_location(mesh, t, p);
+      if (t != hint && strict_locate(mesh, t, p, &loc)) return loc;
     }
   }
   if (has_walk_adjacency(mesh) && walk(mesh, p, hint, &loc)) return loc;
