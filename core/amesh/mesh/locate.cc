@@ -61,18 +61,6 @@ Location inside_location(const Mesh& m, Index t, Vec2 p) {
   return location_from_weights(t, p, w);
 }
 
-// inside_location() for p known strictly inside t (no orientation is 0): the same figures
-// without the three orientations that only zero the weights of edges through p.
-Location strict_location(const Mesh& m, Index t, Vec2 p) {
-  const auto& v = m.tri[t];
-  const Vec2 a = m.xy[v[0]];
-  const Vec2 b = m.xy[v[1]];
-  const Vec2 c = m.xy[v[2]];
-  double w[3] = {cross(b - p, c - p), cross(c - p, a - p), cross(a - p, b - p)};
-  for (double& x : w) x = std::max(0.0, x);
-  return location_from_weights(t, p, w);
-}
-
 // Exact scan of every triangle; then, for points outside, the nearest boundary point.
 Location scan(const Mesh& m, Vec2 p) {
   const Index nt = m.num_triangles();
@@ -185,10 +173,11 @@ bool strictly_inside(const Mesh& m, Index t, Vec2 p) {
          positive(a, b, p);
 }
 
-// strictly_inside(m, t, p) and then *out = strict_location(m, t, p), the same answers with the
-// three sub-areas computed once: each is decided by orient2d's first filter where it can (a
-// certain sign of each is the exact one: all positive is strictly inside, hence inside the
-// box and finite; one negative is outside), and only undecided ones go the exact way.
+// Whether p is strictly inside t (strictly_inside()) and then, in *out, its location from the
+// three sub-areas (computed once). Each sub-area's sign is decided by orient2d's first filter
+// where it can (a certain sign is the exact one: all positive is strictly inside, hence inside
+// the box and finite; one negative is outside); undecided ones go the exact way. Strictly
+// inside, no orientation is 0, so inside_location()'s exact zeroing is not needed.
 bool strict_locate(const Mesh& m, Index t, Vec2 p, Location* out) {
   if (!tri_ok(m, t)) return false;
   const auto& v = m.tri[t];
@@ -211,8 +200,7 @@ bool strict_locate(const Mesh& m, Index t, Vec2 p, Location* out) {
   }
   if (!sure) {
     if (!strictly_inside(m, t, p)) return false;
-    *out = strict_location(m, t, p);
-    return true;
+    for (double& x : w) x = std::max(0.0, x);
   }
   *out = location_from_weights(t, p, w);
   return true;
