@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "amesh/generate/reconnect.h"
 #include "amesh/geometry/predicates.h"
@@ -9,10 +10,12 @@
 namespace amesh::gen {
 namespace {
 
-// Metric quality of (a, b, c) with the log-mean metric of its vertices (1 = equilateral).
-double quality(const Tri& tri, Index a, Index b, Index c, Vec2 pa) {
-  const Vec2 pb = tri.xy[b], pc = tri.xy[c];
-  const Metric2 m = Metric2::exp((tri.lm[a] + tri.lm[b] + tri.lm[c]) * (1.0 / 3.0));
+// Metric quality of triangle t with the log-mean metric of its vertices (1 = equilateral), in
+// the triangle's own vertex order (so a cached value is the one a recomputation would give).
+double quality(const Tri& tri, Index t) {
+  const auto& v = tri.v[t];
+  const Vec2 pa = tri.xy[v[0]], pb = tri.xy[v[1]], pc = tri.xy[v[2]];
+  const Metric2 m = Metric2::exp((tri.lm[v[0]] + tri.lm[v[1]] + tri.lm[v[2]]) * (1.0 / 3.0));
   const double area = 0.5 * cross(pb - pa, pc - pa) * m.sqrt_det();
   const double s = m.length2(pb - pa) + m.length2(pc - pb) + m.length2(pa - pc);
   return s > 0 ? 4.0 * std::sqrt(3.0) * area / s : 0.0;
@@ -22,7 +25,13 @@ double quality(const Tri& tri, Index a, Index b, Index c, Vec2 pa) {
 
 Status smooth(Tri& tri, Context& ctx, int passes) {
   std::vector<Index> ring;
+  std::vector<double> moved_q;
   const Index nv = tri.num_vertices();
+  // Quality of each triangle at its vertices' current positions (NaN: not computed yet). Only the
+  // smoothed vertex moves, so a value stays valid until one of the triangle's vertices moves, and
+  // then the ring's new values are the ones just computed for the move.
+  std::vector<double> q(static_cast<std::size_t>(tri.num_tri_slots()),
+                        std::numeric_limits<double>::quiet_NaN());
   for (int pass = 0; pass < passes; ++pass) {
     for (Index x = 0; x < nv; ++x) {
       if (tri.vflag[x] & (kVBoundary | kVCorner | kVBox)) continue;
@@ -36,14 +45,15 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
       double qmin_old = 1e300;
       for (Index t : ring) {
         const int i = tri.vertex_index(t, x);
-        const Index y = tri.v[t][next3(i)], z = tri.v[t][prev3(i)];
+        const Index y = tri.v[t][next3(i)];
         const Vec2 e = tri.xy[x] - tri.xy[y];
         const double l = edge_length_geometric(e, tri.met[x], tri.met[y]);
         if (l > 0) {
           target += tri.xy[y] + e * (1.0 / l);
           wsum += 1.0;
         }
-        qmin_old = std::min(qmin_old, quality(tri, x, y, z, tri.xy[x]));
+        if (std::isnan(q[t])) q[t] = quality(tri, t);
+        qmin_old = std::min(qmin_old, q[t]);
       }
       if (wsum == 0) continue;
       const Vec2 old = tri.xy[x];
@@ -67,10 +77,10 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
       tri.met[x] = mp;
       tri.lm[x] = mp.log();
       double qmin_new = 1e300;
+      moved_q.clear();
       for (Index t : ring) {
-        const int i = tri.vertex_index(t, x);
-        const Index y = tri.v[t][next3(i)], z = tri.v[t][prev3(i)];
-        qmin_new = std::min(qmin_new, quality(tri, x, y, z, p));
+        moved_q.push_back(quality(tri, t));
+        qmin_new = std::min(qmin_new, moved_q.back());
       }
       if (qmin_new < qmin_old) {
         tri.xy[x] = old;
@@ -78,6 +88,7 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
         tri.lm[x] = lold;
       } else {
         tri.hint[x] = h;
+        for (std::size_t k = 0; k < ring.size(); ++k) q[ring[k]] = moved_q[k];
       }
     }
   }
