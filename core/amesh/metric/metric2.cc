@@ -70,10 +70,6 @@ double Metric2::anisotropy() const {
   return std::sqrt(e.lambda1 / e.lambda2);
 }
 
-double Metric2::length(Vec2 u) const { return std::sqrt(std::max(0.0, length2(u))); }
-
-double Metric2::sqrt_det() const { return std::sqrt(std::max(0.0, det())); }
-
 double Metric2::cos_angle(Vec2 u, Vec2 v) const {
   const double nu = length(u), nv = length(v);
   if (nu == 0 || nv == 0) return 1.0;

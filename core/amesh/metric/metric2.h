@@ -11,6 +11,8 @@
 //   Metric2 both = intersect(m, other);                                     // smallest sizes
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <initializer_list>
 #include <span>
 #include <string>
@@ -82,9 +84,9 @@ class Metric2 {
     return u.x * (m_.a * v.x + m_.b * v.y) + u.y * (m_.b * v.x + m_.c * v.y);
   }
   double length2(Vec2 u) const { return dot(u, u); }
-  double length(Vec2 u) const;
+  double length(Vec2 u) const { return std::sqrt(std::max(0.0, length2(u))); }
   // Area scale sqrt(det M): |K|_M = sqrt(det M) |K|.
-  double sqrt_det() const;
+  double sqrt_det() const { return std::sqrt(std::max(0.0, det())); }
   // Cosine of the angle between u and v measured in this metric.
   double cos_angle(Vec2 u, Vec2 v) const;
   // M^{1/2} u: maps a physical vector to the Euclidean metric space (paper Fig. 1).
