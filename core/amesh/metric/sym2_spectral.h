@@ -78,20 +78,36 @@ inline Sym2 spectral_apply(const SymSpectral& sp, double f1, double f2) {
   return {f1 * sp.p11 + f2 * sp.p22, (f1 - f2) * sp.p12, f1 * sp.p22 + f2 * sp.p11};
 }
 
-// exp(S) as a metric; the off-diagonal uses expm1 so nearly isotropic tensors stay accurate.
+// exp(S) as a metric. The off-diagonal needs e^l1 - e^l2: as a difference where the gap is
+// large enough for it not to cancel (at most ~4 ulp for gap > 1/2), from expm1 below that, so
+// nearly isotropic tensors stay accurate. Two transcendental calls either way.
 inline Metric2 sym_exp(const Sym2& s) {
   const SymSpectral sp = sym_spectral(s);
   const double e2 = std::exp(sp.l2);
-  const double e1 = std::exp(sp.l1);
-  const double diff = e2 * std::expm1(sp.gap);
+  double e1, diff;
+  if (sp.gap > 0.5) {
+    e1 = std::exp(sp.l1);
+    diff = e1 - e2;
+  } else {
+    diff = e2 * std::expm1(sp.gap);
+    e1 = e2 + diff;
+  }
   return {e1 * sp.p11 + e2 * sp.p22, diff * sp.p12, e1 * sp.p22 + e2 * sp.p11};
 }
 
-// ln M for an SPD tensor (no validation: a non-positive eigenvalue gives NaN / -inf).
+// ln M for an SPD tensor (no validation: a non-positive eigenvalue gives NaN / -inf). As in
+// sym_exp(), ln l1 - ln l2 is a difference where it does not cancel (l1 / l2 > 3/2), log1p below.
 inline Sym2 sym_log(const Metric2& m) {
   const SymSpectral sp = sym_spectral(m.sym());
-  const double g1 = std::log(sp.l1), g2 = std::log(sp.l2);
-  const double diff = std::log1p(sp.gap / sp.l2);  // ln l1 - ln l2
+  const double g2 = std::log(sp.l2);
+  double g1, diff;
+  if (sp.gap > 0.5 * sp.l2) {
+    g1 = std::log(sp.l1);
+    diff = g1 - g2;
+  } else {
+    diff = std::log1p(sp.gap / sp.l2);
+    g1 = g2 + diff;
+  }
   return {g1 * sp.p11 + g2 * sp.p22, diff * sp.p12, g1 * sp.p22 + g2 * sp.p11};
 }
 

@@ -39,6 +39,41 @@ TEST(Metric2, LogExpRoundTrip) {
   EXPECT_NEAR(r.m22() / m.m22(), 1.0, 1e-10);
 }
 
+// exp and log of a rotated diagonal tensor against the closed form R diag(f(l1), f(l2)) R^T, for
+// eigenvalue gaps on both sides of the point where the off-diagonal switches from expm1 / log1p
+// to a difference (gap 1/2), and at the extremes.
+TEST(Metric2, ExpAndLogAccurateAcrossTheGapSwitch) {
+  const double th = 0.37, c = std::cos(th), s = std::sin(th);
+  const auto rotated = [&](double f1, double f2) {
+    return Sym2{f1 * c * c + f2 * s * s, (f1 - f2) * c * s, f1 * s * s + f2 * c * c};
+  };
+  // (Tiny gaps only at l2 = 0: beside a large l2 the tensor's entries cannot represent them.
+  // Gaps up to 15: anisotropy e^7.5 ~ 1800 in sizes, e^15 ~ 3e6 in the tensor.)
+  for (double gap : {1e-12, 1e-6, 0.3, 0.499999, 0.5, 0.500001, 0.7, 2.0, 15.0}) {
+    for (double l2 : {-20.0, 0.0, 13.0}) {
+      if (gap < 0.1 && l2 != 0.0) continue;
+      const double l1 = l2 + gap;
+      const Metric2 e = Metric2::exp(rotated(l1, l2));
+      // e^l1 - e^l2 from expm1: the reference off-diagonal without cancellation.
+      const double e1 = std::exp(l1), e2 = std::exp(l2), d = e2 * std::expm1(gap);
+      const Sym2 want{e1 * c * c + e2 * s * s, d * c * s, e1 * s * s + e2 * c * c};
+      EXPECT_NEAR(e.m11() / want.a, 1.0, 1e-13) << "gap " << gap << " l2 " << l2;
+      EXPECT_NEAR(e.m12() / want.b, 1.0, 1e-12) << "gap " << gap << " l2 " << l2;
+      EXPECT_NEAR(e.m22() / want.c, 1.0, 1e-13) << "gap " << gap << " l2 " << l2;
+      // And back: ln of the exact tensor gives the logs, the off-diagonal relative to the gap.
+      const Sym2 g = Metric2::from_sym(want).log();
+      const Sym2 lw = rotated(l1, l2);
+      // (At gap 15 the small eigenvalue is 3e-7 of the large one: the tensor's rounding alone
+      // moves its log by ~1e-11.)
+      const double scale = std::max({std::abs(l1), std::abs(l2), 1.0});
+      const double tol = gap > 5 ? 1e-10 : 1e-14;
+      EXPECT_NEAR(g.a, lw.a, tol * scale) << "gap " << gap << " l2 " << l2;
+      EXPECT_NEAR(g.b / lw.b, 1.0, gap < 1e-3 ? 1e-4 : 1e3 * tol) << "gap " << gap << " l2 " << l2;
+      EXPECT_NEAR(g.c, lw.c, tol * scale) << "gap " << gap << " l2 " << l2;
+    }
+  }
+}
+
 TEST(Metric2, LogInterpolationOfCommutingMetricsIsGeometricMean) {
   Metric2 a = Metric2::from_sizes(0.1, 0.01, 0.4);
   Metric2 b = Metric2::from_sizes(0.4, 0.0025, 0.4);
