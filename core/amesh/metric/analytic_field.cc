@@ -73,9 +73,18 @@ std::string known_names() {
 struct TanhDerivs {
   double d1, d2;
 };
+// Away from 0, tanh |u| = (1 - e) / (1 + e) with e = exp(-2 |u|) <= 1/e has no cancellation
+// (within ~2 ulp of std::tanh) and costs one exp instead of tanh's expm1.
 inline TanhDerivs tanh_derivs(double u) {
-  if (std::abs(u) >= 20.0) return {0.0, 0.0};
-  const double t = std::tanh(u);
+  const double au = std::abs(u);
+  if (au >= 20.0) return {0.0, 0.0};
+  double t;
+  if (au >= 0.5) {
+    const double e = std::exp(-2.0 * au);
+    t = std::copysign((1.0 - e) / (1.0 + e), u);
+  } else {
+    t = std::tanh(u);
+  }
   const double d1 = 1.0 - t * t;
   return {d1, -2.0 * t * d1};
 }

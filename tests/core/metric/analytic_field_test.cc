@@ -249,6 +249,24 @@ TEST(AnalyticField, HessianMatchesFiniteDifferences) {
   }
 }
 
+TEST(AnalyticField, DiagHessianMatchesTanhFormulaAcrossTheLayer) {
+  // cases._tanh_derivs with std::tanh, along a line crossing the layer: u = 50 (y - 0.2 x - 0.5)
+  // from -25 to 25 (the |u| = 1/2 switch of the fast path, and the |u| >= 20 cut-off).
+  auto hess = analytic_hessian("diag");
+  ASSERT_TRUE(hess);
+  for (int k = 0; k <= 2000; ++k) {
+    const double u = -25.0 + 50.0 * k / 2000.0;
+    const Vec2 p{0.3, 0.5 + 0.2 * 0.3 + u / 50.0};
+    const double uu = 50.0 * (p.y - 0.2 * p.x - 0.5);
+    const double t = std::tanh(uu), d1 = 1.0 - t * t, d2 = -2.0 * t * d1;
+    const Sym2 H = (*hess)(p);
+    const double tol = 1e-13 * 2500.0 + 1e-14 * std::abs(d2) * 2500.0;
+    EXPECT_NEAR(H.a, d2 * 100.0, tol) << "u " << uu;
+    EXPECT_NEAR(H.b, d2 * -500.0, tol) << "u " << uu;
+    EXPECT_NEAR(H.c, d2 * 2500.0, tol) << "u " << uu;
+  }
+}
+
 TEST(AnalyticField, UniformAndRamp) {
   auto u = make_analytic_field("uniform", {{"h", 0.2}});
   ASSERT_TRUE(u);
