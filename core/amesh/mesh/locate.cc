@@ -178,7 +178,9 @@ bool strictly_inside(const Mesh& m, Index t, Vec2 p) {
 // where it can (a certain sign is the exact one: all positive is strictly inside, hence inside
 // the box and finite; one negative is outside); undecided ones go the exact way. Strictly
 // inside, no orientation is 0, so inside_location()'s exact zeroing is not needed.
-bool strict_locate(const Mesh& m, Index t, Vec2 p, Location* out) {
+// When p is surely beyond one of t's edges (a certain negative sub-area), *beyond is set to
+// that edge's local index (else left as it was).
+bool strict_locate(const Mesh& m, Index t, Vec2 p, Location* out, int* beyond = nullptr) {
   if (!tri_ok(m, t)) return false;
   const auto& v = m.tri[t];
   const Vec2 a = m.xy[v[0]], b = m.xy[v[1]], c = m.xy[v[2]];
@@ -195,6 +197,7 @@ bool strict_locate(const Mesh& m, Index t, Vec2 p, Location* out) {
         !(std::abs(w[k]) > kErrBoundA * sum[k])) {
       sure = false;
     } else if (w[k] < 0) {
+      if (beyond != nullptr) *beyond = k;
       return false;
     }
   }
@@ -342,13 +345,23 @@ Location Locator::locate(const Mesh& mesh, Vec2 p, Index hint) const {
   // outside, are left to the walk and the search below (which decide those ties).
   // (On the box's sides, p is strictly inside no triangle: boundary points go to the walk.)
   const bool inside_box = p.x > lo_.x && p.x < hi_.x && p.y > lo_.y && p.y < hi_.y;
-  if (inside_box && strict_locate(mesh, hint, p, &loc)) return loc;
+  // A query near the previous one (the hint) is most often in the triangle across the edge of
+  // the hint that p is beyond: that one is tried next.
+  Index across = kNone;
+  if (inside_box) {
+    int beyond = -1;
+    if (strict_locate(mesh, hint, p, &loc, &beyond)) return loc;
+    if (beyond >= 0 && has_walk_adjacency(mesh)) {
+      across = mesh.tri_nbr[hint][beyond];
+      if (across != kNone && strict_locate(mesh, across, p, &loc)) return loc;
+    }
+  }
   int ci, cj;
   const std::size_t c = cell_of(p, ci, cj);
   if (inside_box) {
     for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
       const Index t = tri_list_[k];
-      if (t != hint && strict_locate(mesh, t, p, &loc)) return loc;
+      if (t != hint && t != across && strict_locate(mesh, t, p, &loc)) return loc;
     }
   }
   if (has_walk_adjacency(mesh) && walk(mesh, p, hint, &loc)) return loc;

@@ -80,8 +80,10 @@ Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
   }
   std::vector<Sym2> logs(metrics.size());
   for (Index v = 0; v < nv; ++v) {
-    AMESH_RETURN_IF_ERROR(
-        metrics[v].validate("background field: metric at vertex " + std::to_string(v)));
+    if (!metrics[v].validate("").ok()) {  // the message names the vertex only when it fails
+      AMESH_RETURN_IF_ERROR(
+          metrics[v].validate("background field: metric at vertex " + std::to_string(v)));
+    }
     logs[v] = sym_log(metrics[v]);
   }
   AMESH_RETURN_IF_ERROR(build_adjacency(mesh).with_context("background field"));
