@@ -261,23 +261,6 @@ class Inserter {
       std::fill(mark_.begin(), mark_.end(), 0);
       stamp_ = 1;
     }
-    visited_.clear();
-    const auto visit = [&](Index t) {
-      if (t == kNone || mark_[static_cast<std::size_t>(t)] == stamp_) return;
-      mark_[static_cast<std::size_t>(t)] = stamp_;
-      visited_.push_back(t);
-    };
-    visit(t0);
-    for (Index u : tri_.nbr[t0]) visit(u);
-    for (std::size_t i = 0; i < visited_.size() && visited_.size() < kMaxVisit; ++i) {
-      const Index t = visited_[i];
-      for (int j = 0; j < 3; ++j) {
-        const Index u = tri_.nbr[t][j];
-        if (u == kNone || mark_[static_cast<std::size_t>(u)] == stamp_) continue;
-        const Vec2 a = tri_.xy[tri_.v[t][next3(j)]], b = tri_.xy[tri_.v[t][prev3(j)]];
-        if (segment_distance(mp, p, a, b) < reach) visit(u);
-      }
-    }
     // The answer is an "any": each vertex (shared by several of the triangles) is measured
     // once, by a per-call stamp.
     const std::size_t nv = static_cast<std::size_t>(tri_.num_vertices());
@@ -286,7 +269,8 @@ class Inserter {
       std::fill(vstamp_.begin(), vstamp_.end(), 0);
       vcall_ = 1;
     }
-    for (Index t : visited_) {
+    // Whether a vertex of t is closer than `limit`, or a constrained edge of t than edge_close.
+    const auto near_in = [&](Index t) {
       const auto& v = tri_.v[t];
       for (int j = 0; j < 3; ++j) {
         const Index x = v[j];
@@ -306,6 +290,29 @@ class Inserter {
             return true;
           }
         }
+      }
+      return false;
+    };
+    visited_.clear();
+    const auto visit = [&](Index t) {
+      if (t == kNone || mark_[static_cast<std::size_t>(t)] == stamp_) return;
+      mark_[static_cast<std::size_t>(t)] = stamp_;
+      visited_.push_back(t);
+    };
+    visit(t0);
+    for (Index u : tri_.nbr[t0]) visit(u);
+    // Breadth first; each triangle is tested when its turn comes, so a near vertex (most often
+    // one of the first triangles') ends the search early. The order of the tests, and so the
+    // vertex reported, is that of the whole flood's list.
+    for (std::size_t i = 0; i < visited_.size(); ++i) {
+      const Index t = visited_[i];
+      if (near_in(t)) return true;
+      if (visited_.size() >= kMaxVisit) continue;
+      for (int j = 0; j < 3; ++j) {
+        const Index u = tri_.nbr[t][j];
+        if (u == kNone || mark_[static_cast<std::size_t>(u)] == stamp_) continue;
+        const Vec2 a = tri_.xy[tri_.v[t][next3(j)]], b = tri_.xy[tri_.v[t][prev3(j)]];
+        if (segment_distance(mp, p, a, b) < reach) visit(u);
       }
     }
     return false;
