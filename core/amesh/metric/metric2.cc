@@ -8,17 +8,6 @@
 #include <sstream>
 
 namespace amesh {
-namespace {
-
-// a*b - c*d without cancellation (Kahan's algorithm with fma).
-double diff_of_products(double a, double b, double c, double d) {
-  const double w = c * d;
-  const double e = std::fma(-c, d, w);
-  const double f = std::fma(a, b, -w);
-  return f + e;
-}
-
-}  // namespace
 
 SymEigen eigen_sym(const Sym2& s) {
   // Angle-free: eigenvalues and the projector on v1 (sym2_spectral.h), v1 from the projector's
@@ -58,8 +47,6 @@ Eigen::Matrix2d Metric2::matrix() const {
   m << m_.a, m_.b, m_.b, m_.c;
   return m;
 }
-
-double Metric2::det() const { return diff_of_products(m_.a, m_.c, m_.b, m_.b); }
 
 double Metric2::h_min() const { return 1.0 / std::sqrt(eigen().lambda1); }
 double Metric2::h_max() const { return 1.0 / std::sqrt(eigen().lambda2); }

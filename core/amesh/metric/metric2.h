@@ -70,8 +70,14 @@ class Metric2 {
   const Sym2& sym() const { return m_; }
   Eigen::Matrix2d matrix() const;
 
-  // Compensated determinant m11 m22 - m12^2 (accurate even when it cancels).
-  double det() const;
+  // Compensated determinant m11 m22 - m12^2 (accurate even when it cancels: Kahan's a b - c d
+  // with fma).
+  double det() const {
+    const double w = m_.b * m_.b;
+    const double e = std::fma(-m_.b, m_.b, w);
+    const double f = std::fma(m_.a, m_.c, -w);
+    return f + e;
+  }
   SymEigen eigen() const { return eigen_sym(m_); }
   // Sizes h_i = lambda_i^-1/2: h_min along v1 (the largest eigenvalue), h_max along v2.
   double h_min() const;
