@@ -364,7 +364,12 @@ Location Locator::locate(const Mesh& mesh, Vec2 p, Index hint) const {
       if (t != hint && t != across && strict_locate(mesh, t, p, &loc)) return loc;
     }
   }
-  if (has_walk_adjacency(mesh) && walk(mesh, p, hint, &loc)) return loc;
+  // Without a usable hint the walk starts in p's cell (from triangle 0 it would cross the mesh).
+  Index start = hint;
+  if ((start < 0 || start >= num_triangles_) && tri_start_[c] < tri_start_[c + 1]) {
+    start = tri_list_[tri_start_[c]];
+  }
+  if (has_walk_adjacency(mesh) && walk(mesh, p, start, &loc)) return loc;
   if (in_box) {
     for (Index k = tri_start_[c]; k < tri_start_[c + 1]; ++k) {
       const Index t = tri_list_[k];
