@@ -384,11 +384,17 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used
       // A triangle around several fresh vertices would add nothing the second time: its edges
       // are in `used` already. The comparisons mostly without the logarithm.
       if (!done.insert(t)) continue;
-      if (!triangle_large(tri, t)) continue;
+      // triangle_large() and the two bounds of each edge, from one pair of end lengths per edge.
+      EdgeEnds ends[3];
+      bool large = false;
       for (int j = 0; j < 3; ++j) {
+        ends[j] = EdgeEnds(tri, tri.v[t][next3(j)], tri.v[t][prev3(j)]);
+        large = large || ends[j].longer(kLarge);
+      }
+      if (!large) continue;
+      for (int j = 0; j < 3; ++j) {
+        if (ends[j].longer(kFrontMax) || !ends[j].longer(kFrontMin)) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
-        if (vertex_edge_longer(tri, a, b, kFrontMax) || !vertex_edge_longer(tri, a, b, kFrontMin))
-          continue;
         if (!used.insert(edge_key(a, b))) continue;
         front.push_back({a, b, t});
       }

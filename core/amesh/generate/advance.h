@@ -163,4 +163,25 @@ inline bool vertex_edge_longer(const Tri& tri, Index a, Index b, double threshol
   return edge_length_geometric(e, tri.met[a], tri.met[b]) > threshold;
 }
 
+// The end lengths of the edge (a, b) in its two vertex metrics, for several vertex_edge_longer()
+// tests of one edge: longer(threshold) is vertex_edge_longer(tri, a, b, threshold), bit for bit.
+struct EdgeEnds {
+  EdgeEnds() = default;
+  EdgeEnds(const Tri& tri, Index a, Index b)
+      : e(tri.xy[b] - tri.xy[a]),
+        ma(&tri.met[a]),
+        mb(&tri.met[b]),
+        la(metric_length(tri.met[a], e)),
+        lb(metric_length(tri.met[b], e)) {}
+  bool longer(double threshold) const {
+    if (la + lb <= 2 * threshold) return false;
+    if (la * lb > threshold * threshold) return true;
+    return edge_length_geometric(e, *ma, *mb) > threshold;
+  }
+  Vec2 e{};
+  const Metric2* ma = nullptr;
+  const Metric2* mb = nullptr;
+  double la = 0.0, lb = 0.0;
+};
+
 }  // namespace amesh::gen
