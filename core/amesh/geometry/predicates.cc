@@ -27,23 +27,8 @@ inline bool lex_less(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < 
 
 }  // namespace
 
-int orient2d(Vec2 a, Vec2 b, Vec2 c) {
-  {
-    // The stage-A filter below, tried first: when its figures are finite the inputs are finite
-    // (every coordinate enters a product, and a non-finite one makes it infinite or NaN), and
-    // it never certifies coincident points (their products cancel exactly). Whatever it cannot
-    // decide takes the full path below, so the answers are those of that path.
-    const double detleft = (a.x - c.x) * (b.y - c.y);
-    const double detright = (a.y - c.y) * (b.x - c.x);
-    const double det = detleft - detright;
-    const double detsum = std::abs(detleft) + std::abs(detright);
-    if (detsum > 1e-280 && detsum <= std::numeric_limits<double>::max()) {
-      if ((detleft > 0) != (detright > 0) && detleft != 0 && detright != 0) return det > 0 ? 1 : -1;
-      constexpr double kEps = 0x1p-53;
-      constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
-      if (std::abs(det) > kErrBoundA * detsum) return det > 0 ? 1 : -1;
-    }
-  }
+int detail::orient2d_slow(Vec2 a, Vec2 b, Vec2 c) {
+  // (Reached when the inline filter of orient2d() could not decide.)
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
   // Coincident points (consecutive polyline edges, a walk ending on a vertex) are exactly
   // collinear; the filters cannot certify a zero, so this skips the exact fallback.

@@ -9,12 +9,34 @@
 //   incircle(a, b, c, d) > 0  <=>  d strictly inside the circle through CCW a, b, c
 #pragma once
 
+#include <cmath>
+#include <limits>
+
 #include "amesh/geometry/vec2.h"
 
 namespace amesh::geometry {
 
-// +1 counter-clockwise, -1 clockwise, 0 collinear (exact).
-int orient2d(Vec2 a, Vec2 b, Vec2 c);
+namespace detail {
+// orient2d() past its inline filter: the exact path.
+int orient2d_slow(Vec2 a, Vec2 b, Vec2 c);
+}  // namespace detail
+
+// +1 counter-clockwise, -1 clockwise, 0 collinear (exact). Shewchuk's stage-A filter inline
+// (when its figures are finite the inputs are, and it never certifies coincident points: their
+// products cancel exactly); what it cannot decide goes to the exact path out of line.
+inline int orient2d(Vec2 a, Vec2 b, Vec2 c) {
+  const double detleft = (a.x - c.x) * (b.y - c.y);
+  const double detright = (a.y - c.y) * (b.x - c.x);
+  const double det = detleft - detright;
+  const double detsum = std::abs(detleft) + std::abs(detright);
+  if (detsum > 1e-280 && detsum <= std::numeric_limits<double>::max()) {
+    if ((detleft > 0) != (detright > 0) && detleft != 0 && detright != 0) return det > 0 ? 1 : -1;
+    constexpr double kEps = 0x1p-53;
+    constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
+    if (std::abs(det) > kErrBoundA * detsum) return det > 0 ? 1 : -1;
+  }
+  return detail::orient2d_slow(a, b, c);
+}
 
 // For a, b, c counter-clockwise: +1 if d is inside their circumcircle, -1 outside, 0 on it (exact).
 // For a clockwise triangle the sign is reversed (the usual determinant convention).
