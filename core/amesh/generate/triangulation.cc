@@ -28,25 +28,6 @@ Index Tri::add_triangle(Index a, Index b, Index c) {
 
 void Tri::kill_triangle(Index t) { alive[t] = 0; }
 
-int Tri::vertex_index(Index t, Index x) const {
-  const auto& tv = v[t];
-  return tv[0] == x ? 0 : tv[1] == x ? 1 : tv[2] == x ? 2 : -1;
-}
-
-int Tri::edge_index(Index t, Index x, Index y) const {
-  const auto& tv = v[t];
-  for (int j = 0; j < 3; ++j) {
-    const Index p = tv[next3(j)], q = tv[prev3(j)];
-    if ((p == x && q == y) || (p == y && q == x)) return j;
-  }
-  return -1;
-}
-
-int Tri::nbr_index(Index t, Index other) const {
-  const auto& tn = nbr[t];
-  return tn[0] == other ? 0 : tn[1] == other ? 1 : tn[2] == other ? 2 : -1;
-}
-
 void Tri::relink(Index t, Index x, Index y, Index with) {
   if (t == kNone) return;
   const int j = edge_index(t, x, y);

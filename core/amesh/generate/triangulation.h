@@ -61,11 +61,24 @@ class Tri {
 
   bool constrained(Index t, int j) const { return ref[t][j] >= 0; }
   // Local index of vertex x in t, or -1.
-  int vertex_index(Index t, Index x) const;
+  int vertex_index(Index t, Index x) const {
+    const auto& tv = v[t];
+    return tv[0] == x ? 0 : tv[1] == x ? 1 : tv[2] == x ? 2 : -1;
+  }
   // Local index j of the edge of t whose ends are {x, y} (either order), or -1.
-  int edge_index(Index t, Index x, Index y) const;
+  int edge_index(Index t, Index x, Index y) const {
+    const auto& tv = v[t];
+    for (int j = 0; j < 3; ++j) {
+      const Index p = tv[next3(j)], q = tv[prev3(j)];
+      if ((p == x && q == y) || (p == y && q == x)) return j;
+    }
+    return -1;
+  }
   // Local index of the edge of t shared with triangle `other`, or -1.
-  int nbr_index(Index t, Index other) const;
+  int nbr_index(Index t, Index other) const {
+    const auto& tn = nbr[t];
+    return tn[0] == other ? 0 : tn[1] == other ? 1 : tn[2] == other ? 2 : -1;
+  }
   // Replaces, in triangle t (if any), the neighbour across edge {x, y} by `with`.
   void relink(Index t, Index x, Index y, Index with);
 
