@@ -2,7 +2,8 @@
 //
 // Helpers shared by the generator's test suites: a Context with its callbacks kept alive,
 // metric fields defined by a lambda, polygon area / point-in-polygon / point-to-segment
-// distance, and a BoundaryPoints built by hand from loops (for the initial triangulation).
+// distance, a BoundaryPoints built by hand from loops (for the initial triangulation), and a
+// fixture mesh as a Tri (grid_tri).
 //
 //   auto field = std::make_shared<amesh::test::FnField>(
 //       [](amesh::Vec2) { return amesh::Metric2::isotropic(0.1); });
@@ -157,6 +158,24 @@ inline gen::BoundaryPoints boundary_from_loops(const std::vector<std::vector<Vec
     }
   }
   return bp;
+}
+
+// A mesh with adjacency (a fixture grid) as a Tri: its boundary edges constrained (ref 1) and
+// their vertices flagged, vertex metrics from f.
+inline gen::Tri grid_tri(const Mesh& mesh, const std::function<Metric2(Vec2)>& f) {
+  gen::Tri t;
+  for (const Vec2& p : mesh.xy) t.add_vertex(p, f(p), {}, 0);
+  for (const auto& v : mesh.tri) t.add_triangle(v[0], v[1], v[2]);
+  for (Index i = 0; i < mesh.num_triangles(); ++i) {
+    for (int j = 0; j < 3; ++j) {
+      t.nbr[i][j] = mesh.tri_nbr[i][j];
+      if (t.nbr[i][j] == kNone) {
+        t.ref[i][j] = 1;
+        t.vflag[mesh.tri[i][(j + 1) % 3]] |= gen::kVBoundary;
+      }
+    }
+  }
+  return t;
 }
 
 // Signed area of the live triangles of a Tri.

@@ -213,23 +213,6 @@ TEST(Reconnect, NeverFlipsBackOnNearlyCocircularQuads) {
   EXPECT_EQ(flip_back, 0) << "flip-back in " << flip_back << " of " << flipped << " flipped quads";
 }
 
-// The jittered grid fixture as a Tri: boundary edges constrained (ref 1), vertex metrics from f.
-Tri grid_tri(const Mesh& mesh, const std::function<Metric2(Vec2)>& f) {
-  Tri t;
-  for (const Vec2& p : mesh.xy) t.add_vertex(p, f(p), {}, 0);
-  for (const auto& v : mesh.tri) t.add_triangle(v[0], v[1], v[2]);
-  for (Index i = 0; i < mesh.num_triangles(); ++i) {
-    for (int j = 0; j < 3; ++j) {
-      t.nbr[i][j] = mesh.tri_nbr[i][j];
-      if (t.nbr[i][j] == kNone) {
-        t.ref[i][j] = 1;
-        t.vflag[mesh.tri[i][(j + 1) % 3]] |= gen::kVBoundary;
-      }
-    }
-  }
-  return t;
-}
-
 std::set<std::pair<Index, Index>> constrained_edges(const Tri& t) {
   std::set<std::pair<Index, Index>> s;
   for (Index i = 0; i < t.num_tri_slots(); ++i)
@@ -250,7 +233,7 @@ void check_reconnect_all(const std::function<Metric2(Vec2)>& f, const std::strin
                          int min_flips) {
   SCOPED_TRACE(name);
   const Mesh mesh = fixtures::jittered_grid(16, 0.2, 7);
-  Tri t = grid_tri(mesh, f);
+  Tri t = test::grid_tri(mesh, f);
   ASSERT_EQ(gen::check_tri(t), "");
   const auto before = constrained_edges(t);
   const double area = test::tri_area(t);
@@ -334,9 +317,9 @@ TEST(Reconnect, ReconnectAllSkipsOnlyWhatCannotFlip) {
     for (int which = 0; which < 3; ++which) {
       SCOPED_TRACE(std::to_string(sweeps) + " field " + std::to_string(which));
       const Mesh mesh = fixtures::jittered_grid(24, 0.25, 5);
-      Tri a = which == 0   ? grid_tri(mesh, rotating)
-              : which == 1 ? grid_tri(mesh, random_field)
-                           : grid_tri(mesh, constant);
+      Tri a = which == 0   ? test::grid_tri(mesh, rotating)
+              : which == 1 ? test::grid_tri(mesh, random_field)
+                           : test::grid_tri(mesh, constant);
       Tri b = a;
       const int fa = gen::reconnect_all(a, sweeps);
       const int fb = reconnect_all_every_edge(b, sweeps);
@@ -392,7 +375,7 @@ TEST(Reconnect, FlipLongEdgesLaterSweepsScanOnlyWhatCanFlip) {
   for (const int sweeps : {1, 2, 3, 100}) {
     SCOPED_TRACE(sweeps);
     const Mesh mesh = fixtures::jittered_grid(24, 0.3, 9);
-    Tri a = grid_tri(mesh, field);
+    Tri a = test::grid_tri(mesh, field);
     Tri b = a;
     const int fa = gen::flip_long_edges(a, c.ctx, sweeps);
     const int fb = flip_long_edges_every_triangle(b, c.ctx, sweeps);
@@ -410,7 +393,7 @@ TEST(Reconnect, FlipLongEdgesLaterSweepsScanOnlyWhatCanFlip) {
 TEST(Reconnect, ReconnectFromRespectsItsBudget) {
   const Metric2 aniso = Metric2::from_sizes(1.0, 0.05, 0.3);
   const Mesh mesh = fixtures::jittered_grid(10, 0.2, 3);
-  Tri t = grid_tri(mesh, [&](Vec2) { return aniso; });
+  Tri t = test::grid_tri(mesh, [&](Vec2) { return aniso; });
   std::vector<std::pair<Index, int>> stack;
   for (Index i = 0; i < t.num_tri_slots(); ++i)
     for (int j = 0; j < 3; ++j) stack.push_back({i, j});

@@ -82,23 +82,6 @@ void reference_smooth(Tri& tri, gen::Context& ctx, int passes) {
   }
 }
 
-// The jittered grid as a Tri, boundary edges constrained, vertex metrics from f.
-Tri grid_tri(const Mesh& mesh, const std::function<Metric2(Vec2)>& f) {
-  Tri t;
-  for (const Vec2& p : mesh.xy) t.add_vertex(p, f(p), {}, 0);
-  for (const auto& v : mesh.tri) t.add_triangle(v[0], v[1], v[2]);
-  for (Index i = 0; i < mesh.num_triangles(); ++i) {
-    for (int j = 0; j < 3; ++j) {
-      t.nbr[i][j] = mesh.tri_nbr[i][j];
-      if (t.nbr[i][j] == kNone) {
-        t.ref[i][j] = 1;
-        t.vflag[mesh.tri[i][(j + 1) % 3]] |= gen::kVBoundary;
-      }
-    }
-  }
-  return t;
-}
-
 double min_quality(const Tri& t) {
   double q = 1e300;
   for (Index i = 0; i < t.num_tri_slots(); ++i)
@@ -119,7 +102,7 @@ TEST(Smooth, ValidBoundaryFixedWorstNeverWorseSameAsPlainAlgorithm) {
   const auto f = [](Vec2 p) { return Metric2::from_sizes(0.08, 0.02, 2.0 * p.x + p.y); };
   auto field = std::make_shared<test::FnField>(f);
   const Mesh mesh = fixtures::jittered_grid(20, 0.25, 5);
-  Tri a = grid_tri(mesh, f);
+  Tri a = test::grid_tri(mesh, f);
   Tri b = a;
   ASSERT_EQ(gen::check_tri(a), "");
   const double area = test::tri_area(a);
@@ -157,7 +140,7 @@ TEST(Smooth, ImprovesAJitteredGridInAnIsotropicMetric) {
   // Unit size 1/20 on the 20 x 20 grid: smoothing undoes the jitter.
   const auto f = [](Vec2) { return Metric2::isotropic(0.05); };
   auto field = std::make_shared<test::FnField>(f);
-  Tri t = grid_tri(fixtures::jittered_grid(20, 0.25, 5), f);
+  Tri t = test::grid_tri(fixtures::jittered_grid(20, 0.25, 5), f);
   const double qmin0 = min_quality(t), qmean0 = mean_quality(t);
   test::Ctx c(field);
   ASSERT_TRUE(gen::smooth(t, c.ctx, 2).ok());
