@@ -3,7 +3,8 @@
 //   amesh_bench                         # the full matrix (cases x metric source x placement x
 //                                       # aligned x quads), BAMG rows, the cross symmetry table
 //   amesh_bench --case chi --source exact --placement ap --aligned 1 --quads 0
-//   amesh_bench --repeat 3              # times are the min of 3 runs (a shared machine)
+//   amesh_bench --repeat 3              # times are the min of 3 runs (default: 5 for the
+//                                       # case table, 1 for the growth table)
 //   amesh_bench --growth                # chi with eps / 4, 16, 64, 256 (+ eps itself)
 //   amesh_bench --out DIR               # also write each mesh (.mesh) and picture (.svg)
 //   amesh_bench --bamg off              # no BAMG rows (default: ffbamg from PATH when found)
@@ -76,8 +77,10 @@ long proc_status_kb(const char* key) {
   return 0;
 }
 
+constexpr int kCaseRepeat = 5;  // default --repeat of the case table
+
 struct Settings {
-  int repeat = 1;
+  int repeat = -1;       // -1: the table's default (kCaseRepeat, or 1 for the growth table)
   int bamg_repeat = -1;  // -1: same as repeat
   std::string out_dir;
   std::string work_dir;
@@ -693,7 +696,9 @@ int main(int argc, char** argv) {
   app.add_option("--aligned", aligned, "1 | 0 | -1 (both)");
   app.add_option("--quads", quads, "1 | 0 | -1 (both)");
   app.add_option("--out", set.out_dir, "write meshes (.mesh) and pictures (.svg) here");
-  app.add_option("--repeat", set.repeat, "times are the min of this many runs")
+  app.add_option("--repeat", set.repeat,
+                 "times are the min of this many runs (default: 5 for the case table, whose "
+                 "runs take milliseconds on a machine whose speed drifts; 1 for the growth table)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--bamg", bamg, "auto (ffbamg from PATH when found) | off | path of ffbamg");
   app.add_option("--bamg-ratio", set.bamg_ratios, "BAMG rows for these -ratio values (0: none)");
@@ -727,6 +732,10 @@ int main(int argc, char** argv) {
       "BAMG: %s\n\n",
       set.bamg_exe.empty() ? "not found (no BAMG rows)" : set.bamg_exe.c_str());
 
+  // One run of a case is a sample of this machine's drifting speed; the min of five is the
+  // figure that is stable from one bench run to the next. The growth table's large levels take
+  // seconds to minutes each (BAMG's), so it runs once unless asked.
+  if (set.repeat < 0) set.repeat = growth ? 1 : kCaseRepeat;
   int bad = 0;
   if (growth) {
     bad = run_growth(growth_case, growth_divs, growth_source, growth_bamg, set);
