@@ -142,22 +142,6 @@ bool walk(const Mesh& mesh, Vec2 p, Index hint, Location* out) {
   return false;
 }
 
-// orient2d(a, b, c) > 0 for finite a, b, c, with orient2d's own first filter inline (the
-// exact call only where that filter cannot decide, so the answer is orient2d's).
-inline bool positive(Vec2 a, Vec2 b, Vec2 c) {
-  const double detleft = (a.x - c.x) * (b.y - c.y);
-  const double detright = (a.y - c.y) * (b.x - c.x);
-  const double det = detleft - detright;
-  const double detsum = std::abs(detleft) + std::abs(detright);
-  constexpr double kEps = 0x1p-53;
-  constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
-  if (detsum > 1e-280 && detsum <= std::numeric_limits<double>::max() &&
-      std::abs(det) > kErrBoundA * detsum) {
-    return det > 0;
-  }
-  return orient2d(a, b, c) > 0;
-}
-
 // p strictly inside triangle t (a valid index with valid vertices), by the bounding box (exact
 // comparisons) and three exact orientations.
 bool strictly_inside(const Mesh& m, Index t, Vec2 p) {
@@ -169,8 +153,8 @@ bool strictly_inside(const Mesh& m, Index t, Vec2 p) {
         p.y > std::min(a.y, std::min(b.y, c.y)) && p.y < std::max(a.y, std::max(b.y, c.y)))) {
     return false;
   }
-  return is_finite(a) && is_finite(b) && is_finite(c) && positive(b, c, p) && positive(c, a, p) &&
-         positive(a, b, p);
+  return is_finite(a) && is_finite(b) && is_finite(c) && orient2d(b, c, p) > 0 &&
+         orient2d(c, a, p) > 0 && orient2d(a, b, p) > 0;
 }
 
 // Whether p is strictly inside t (strictly_inside()) and then, in *out, its location from the

@@ -80,7 +80,7 @@ Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
   }
   std::vector<Sym2> logs(metrics.size());
   for (Index v = 0; v < nv; ++v) {
-    if (!metrics[v].validate("").ok()) {  // the message names the vertex only when it fails
+    if (!metrics[v].is_spd()) {  // validate()'s test; its message names the vertex
       AMESH_RETURN_IF_ERROR(
           metrics[v].validate("background field: metric at vertex " + std::to_string(v)));
     }
