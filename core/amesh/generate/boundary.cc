@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "amesh/geometry/predicates.h"
+#include "amesh/metric/metric_field.h"
+
 namespace amesh::gen {
 namespace {
 
@@ -74,6 +77,58 @@ bool measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piec
     out.push_back({it.a, it.b, l});
   }
   return true;
+}
+
+// A point of a resampled curve and the index of the piece it lies on.
+struct CurvePoint {
+  Vec2 p;
+  std::size_t piece;
+};
+
+// The quality report (and evaluate.py) measure an edge with 8 Gauss points; the curve's pieces
+// measured it with 2 points per piece. A zone finer than a piece (a shock narrower than the
+// coarse size crossing the boundary) can put a chord near unit by the pieces above 2 by those 8
+// points. Such a chord (above kChordLong by 8 points) gets a point of the curve where half of
+// its 8-point measure is reached, at most `budget` points in all. The points of unit chords,
+// all of them in a metric without such zones, are left as they are.
+void split_long_chords(const std::vector<Piece>& pieces, Context& ctx, LocateHint& hint,
+                       std::vector<CurvePoint>& pts, std::size_t budget) {
+  constexpr double kChordLong = 1.9;  // the generator's repair threshold (below the report's 2)
+  constexpr int kMaxPerChord = 8;     // splits of one chord of the resampling
+  if (pieces.empty()) return;
+  std::size_t added = 0;
+  std::vector<CurvePoint> res{pts.front()};
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    std::vector<CurvePoint> todo{pts[k + 1]};  // right ends still to reach, last first
+    int splits = 0;
+    while (!todo.empty()) {
+      const CurvePoint a = res.back(), b = todo.back();
+      if (splits < kMaxPerChord && added < budget &&
+          edge_length(ctx.field(), a.p, b.p, hint, 8) > kChordLong) {
+        // The chord's point where half of its 8-point measure is reached, onto the curve
+        // between a and b (on a straight side, the point itself).
+        const double t = edge_length_split(ctx.field(), a.p, b.p, hint, 0.5, 8);
+        const Vec2 c = a.p + (b.p - a.p) * t;
+        CurvePoint best{c, a.piece};
+        double d2 = INFINITY;
+        for (std::size_t i = a.piece; i <= b.piece && i < pieces.size(); ++i) {
+          const Vec2 q = geometry::closest_point_on_segment(pieces[i].a, pieces[i].b, c);
+          if (norm2(q - c) < d2) {
+            d2 = norm2(q - c);
+            best = {q, i};
+          }
+        }
+        ++splits;
+        if (best.p == a.p || best.p == b.p) continue;  // no room: keep the chord
+        todo.push_back(best);
+        ++added;
+        continue;
+      }
+      res.push_back(b);
+      todo.pop_back();
+    }
+  }
+  pts.swap(res);
 }
 
 }  // namespace
@@ -178,15 +233,16 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
       return resource_exhausted("boundary alone needs more than max_vertices = " +
                                 std::to_string(ctx.options().max_vertices) + " points");
     }
-    for (const Curve& cu : curves) {
+    for (Curve& cu : curves) {
       // Start point of the curve.
       const Vec2 s = l.p[cu.start];
       out.xy.push_back(s);
       out.corner.push_back(smooth_loop ? 0 : 1);  // corners and ref changes are kept
-      // Interior points at arc lengths k L / n.
+      // Interior points at arc lengths k L / n, each with the piece it lies on.
       const double step = cu.len / cu.count;
       double acc = 0;
       std::size_t pi = 0;
+      std::vector<CurvePoint> pts{{s, 0}};
       for (int k = 1; k < cu.count; ++k) {
         const double target = k * step;
         while (pi < cu.pieces.size() && acc + cu.pieces[pi].len < target)
@@ -194,9 +250,19 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
         if (pi >= cu.pieces.size()) pi = cu.pieces.size() - 1;
         const Piece& pc = cu.pieces[pi];
         const double f = pc.len > 0 ? std::clamp((target - acc) / pc.len, 0.0, 1.0) : 0.5;
-        out.xy.push_back(pc.a + (pc.b - pc.a) * f);
+        pts.push_back({pc.a + (pc.b - pc.a) * f, pi});
+      }
+      pts.push_back({cu.pieces.empty() ? s : cu.pieces.back().b,
+                     cu.pieces.empty() ? 0 : cu.pieces.size() - 1});
+      const auto used = static_cast<std::int64_t>(out.xy.size() + pts.size());
+      const std::int64_t cap = ctx.options().max_vertices;
+      split_long_chords(cu.pieces, ctx, hint, pts,
+                        used < cap ? static_cast<std::size_t>(cap - used) : 0);
+      for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+        out.xy.push_back(pts[k].p);
         out.corner.push_back(0);
       }
+      cu.count = static_cast<int>(pts.size()) - 1;
     }
     const Index last = static_cast<Index>(out.xy.size());
     // Edges, with the ref of the curve they lie on.

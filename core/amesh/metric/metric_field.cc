@@ -302,4 +302,26 @@ double edge_length(const MetricField& field, Vec2 p, Vec2 q, LocateHint& hint, i
   return sum;
 }
 
+double edge_length_split(const MetricField& field, Vec2 p, Vec2 q, LocateHint& hint, double frac,
+                         int gauss_points) {
+  const GaussRule rule = gauss_legendre_01(std::clamp(gauss_points, 1, 16));
+  const Vec2 e = q - p;
+  double part[16], total = 0.0;
+  for (int i = 0; i < rule.n; ++i) {
+    part[i] = rule.w[i] * std::sqrt(std::max(0.0, field.at(p + e * rule.t[i], hint).length2(e)));
+    total += part[i];
+  }
+  if (!(total > 0.0) || !std::isfinite(total)) return 0.5;
+  const double goal = std::clamp(frac, 0.0, 1.0) * total;
+  double acc = 0.0, cell0 = 0.0;
+  for (int i = 0; i < rule.n; ++i) {
+    const double cell1 = cell0 + rule.w[i];
+    if (acc + part[i] >= goal && part[i] > 0.0)
+      return std::clamp(cell0 + (cell1 - cell0) * (goal - acc) / part[i], 0.0, 1.0);
+    acc += part[i];
+    cell0 = cell1;
+  }
+  return 0.5;
+}
+
 }  // namespace amesh

@@ -43,6 +43,13 @@ class MetricField {
 double edge_length(const MetricField& field, Vec2 p, Vec2 q, LocateHint& hint,
                    int gauss_points = 8);
 
+// The parameter t in [0, 1] of p + t (q - p) where edge_length(field, p, q, hint, gauss_points)
+// reaches `frac` of its total: node i stands for the cell of [0, 1] its weight covers (cells in
+// node order), linear within the cell. Where one node carries most of the measure (a zone finer
+// than the node spacing), t falls in that node's cell. 0.5 when the measure is 0 or not finite.
+double edge_length_split(const MetricField& field, Vec2 p, Vec2 q, LocateHint& hint, double frac,
+                         int gauss_points = 8);
+
 // Gauss-Legendre nodes on [0, 1] and weights summing to 1, for n in [1, 16] (static tables, no
 // allocation; nodes ascending). Any other n gives the empty rule {0, nullptr, nullptr}.
 struct GaussRule {

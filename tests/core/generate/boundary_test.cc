@@ -240,6 +240,42 @@ TEST(Boundary, ThinFeatureCrossingTheBoundaryIsResolved) {
   EXPECT_GE(near_front, 10);
 }
 
+TEST(Boundary, ShockFinerThanThePiecesKeepsChordsBelowTheReportsLimit) {
+  // A straight shock of Gaussian half-width 2e-3 (normal size 3e-3, 0.08 elsewhere) crossing
+  // the left side at y ~ 0.18: along that side its core is ~2e-3 wide, below the pieces the
+  // side is first measured in (2-point Gauss on 1/362). By those pieces the chords are ~1, but
+  // one 8-point node can sit on the core: the report (8 points, as evaluate.py) measured one
+  // chord at 3.19 before the 8-point check of the chords. Now each chord is <= 1.9 that way.
+  const Vec2 n{std::cos(1.9), std::sin(1.9)}, t{-n.y, n.x};
+  auto f = std::make_shared<test::FnField>([=](Vec2 p) {
+    const double d = dot(p - Vec2{0.5, 0.37}, n) / 0.002;
+    const double h = 3e-3 + (0.08 - 3e-3) * (1 - std::exp(-d * d));
+    return Metric2::from_sym(Sym2{n.x * n.x / (h * h) + t.x * t.x / 0.0064,
+                                  n.x * n.y / (h * h) + t.x * t.y / 0.0064,
+                                  n.y * n.y / (h * h) + t.y * t.y / 0.0064});
+  });
+  Ctx c(f);
+  const Domain d = Domain::unit_square();
+  auto bp = gen::discretize_boundary(d, c.ctx);
+  ASSERT_TRUE(bp.has_value()) << bp.status().to_string();
+  check_common(d, *bp);
+  LocateHint h;
+  double lmax = 0;
+  for (const auto& e : bp->edges) {
+    lmax = std::max(lmax, edge_length(*f, bp->xy[e[0]], bp->xy[e[1]], h, 8));
+  }
+  EXPECT_LE(lmax, 1.9);
+  // Where the pieces see no such zone the chords are left as they were: the uniform square
+  // above keeps its 80 unit edges, and here the bottom side (no shock) has equal chords.
+  std::vector<double> bottom;
+  for (std::size_t e = 0; e < bp->edges.size(); ++e) {
+    if (bp->edge_ref[e] != 1) continue;
+    bottom.push_back(norm(bp->xy[bp->edges[e][1]] - bp->xy[bp->edges[e][0]]));
+  }
+  ASSERT_FALSE(bottom.empty());
+  for (double l : bottom) EXPECT_NEAR(l, bottom.front(), 1e-12);
+}
+
 TEST(Boundary, CancelledAndTooManyPoints) {
   {
     Ctx c(analytic("uniform", {{"h", 0.05}}));

@@ -115,5 +115,48 @@ TEST(EdgeLength, ConstantMetricIsExactWithOnePoint) {
   EXPECT_EQ(edge_length(**u, {0.2, 0.2}, {0.2, 0.2}, hint), 0.0);
 }
 
+// A metric with one narrow spike: isotropic h = 0.1, and h = 1e-3 within `half` of x = x0.
+class SpikeField final : public MetricField {
+ public:
+  SpikeField(double x0, double half) : x0_(x0), half_(half) {}
+  Metric2 at(Vec2 p, LocateHint&) const override {
+    return Metric2::isotropic(std::abs(p.x - x0_) < half_ ? 1e-3 : 0.1);
+  }
+  using MetricField::at;
+  std::string describe() const override { return "spike"; }
+
+ private:
+  double x0_, half_;
+};
+
+TEST(EdgeLengthSplit, ConstantMetricSplitsAtTheFraction) {
+  auto u = make_analytic_field("uniform", {{"h", 0.25}});
+  ASSERT_TRUE(u);
+  LocateHint hint;
+  for (double f : {0.0, 0.1, 0.25, 0.5, 0.9, 1.0}) {
+    EXPECT_NEAR(edge_length_split(**u, {0, 0}, {0.3, 0.4}, hint, f), f, 1e-14) << f;
+  }
+  // A zero-length edge has no measure to split.
+  EXPECT_EQ(edge_length_split(**u, {0.2, 0.2}, {0.2, 0.2}, hint, 0.3), 0.5);
+}
+
+TEST(EdgeLengthSplit, LandsInTheCellOfTheNodeThatHoldsAFineZone) {
+  // On [0, 1] x {0}, a spike far narrower than the node spacing around the 8-point rule's
+  // third node: that node carries ~99% of the measure, so half of it is reached in its cell
+  // (the weights' cumulative sums bound the cells), not at the edge's middle.
+  const GaussRule rule = gauss_legendre_01(8);
+  const double x0 = rule.t[2];
+  SpikeField f(x0, 1e-4);
+  LocateHint hint;
+  const double t = edge_length_split(f, {0, 0}, {1, 0}, hint, 0.5);
+  const double cell0 = rule.w[0] + rule.w[1], cell1 = cell0 + rule.w[2];
+  EXPECT_GT(t, cell0);
+  EXPECT_LT(t, cell1);
+  EXPECT_NEAR(t, 0.5 * (cell0 + cell1), 0.05 * rule.w[2]);
+  // The same zone between two nodes is invisible to the rule: an even split.
+  SpikeField g(0.5 * (rule.t[2] + rule.t[3]), 1e-4);
+  EXPECT_NEAR(edge_length_split(g, {0, 0}, {1, 0}, hint, 0.5), 0.5, 1e-12);
+}
+
 }  // namespace
 }  // namespace amesh
