@@ -176,15 +176,31 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
     clock.lap("smooth");
   }
   if (ctx.cancelled(1)) return cancelled("cancelled");
-  result.mesh = to_mesh(tri);
-  if (options.quad_dominant) {
-    ctx.progress("quads", 0.0, tri.num_vertices());
-    gen::merge_quads(tri, result.mesh);
-    clock.lap("quads");
-  }
+  const auto make_mesh = [&] {
+    result.mesh = to_mesh(tri);
+    if (options.quad_dominant) gen::merge_quads(tri, result.mesh);
+  };
+  if (options.quad_dominant) ctx.progress("quads", 0.0, tri.num_vertices());
+  make_mesh();
+  if (options.quad_dominant) clock.lap("quads");
   if (options.compute_report) {
     ctx.progress("report", 0.0, result.mesh.num_vertices());
     result.report = compute_quality(result.mesh, *input.metric);
+    // The report measures every edge (8-point quadrature, as evaluate.py does). An edge it
+    // finds longer than 2 crosses a fine zone that lies between the points of the cheaper
+    // measures above (a shock narrower than the coarse size): every edge is measured that way
+    // now, the long ones split, and the mesh reported again (within the report's stage).
+    if (result.report.edge_length.max > 2.0) {
+      ctx.progress("report", 0.5, tri.num_vertices());
+      for (int pass = 0; pass < 2 && result.report.edge_length.max > 2.0; ++pass) {
+        if (gen::repair_long_edges(tri, ctx, stats, nullptr, 4, true) == 0) break;
+        stats.flips += gen::flip_long_edges(tri, ctx, 4);
+        stats.flips += gen::flip_flat_triangles(tri, 4);
+        if (ctx.was_cancelled()) return cancelled("cancelled while repairing long edges");
+        make_mesh();
+        result.report = compute_quality(result.mesh, *input.metric);
+      }
+    }
     if (result.report.edge_length.max > 2.0) warn_long_edges(result, *input.metric);
     clock.lap("report");
   }

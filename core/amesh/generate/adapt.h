@@ -49,7 +49,11 @@ struct AdaptOptions {
   double hmax = 0.0;           // > 0: clip metric sizes from above
   std::int64_t max_vertices = 50'000'000;  // RESOURCE_EXHAUSTED beyond this
   double corner_angle_deg = 30.0;          // boundary turns sharper than this become corners
-  bool compute_report = true;              // fill AdaptResult::report
+  // Fill AdaptResult::report. The report measures every edge as evaluate.py does (8-point
+  // Gauss); edges it finds longer than 2 (across a zone finer than the generator's own
+  // measures sample) are split then and the mesh reported again. Without the report that last
+  // check is skipped too: such edges stay, and no warning says so.
+  bool compute_report = true;
 };
 
 struct Progress {

@@ -915,7 +915,7 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
 namespace amesh::gen {
 
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
-                      int max_rounds) {
+                      int max_rounds, bool exhaustive) {
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -956,12 +956,18 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
                        : !seen.insert(edge_key(std::min(a, b), std::max(a, b))))
           continue;
         // Measured as the report measures (8-point quadrature of the field): the edges the
-        // vertex metrics call long, and those near unit that no earlier pass has measured.
+        // vertex metrics call long, and those near unit that no earlier pass has measured
+        // (every edge when exhaustive: a fine zone can lie between the screens' points).
+        LocateHint h = tri.hint[a];
+        if (exhaustive) {
+          const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
+          if (l > kRepairLong) longs.push_back({l, a, b});
+          continue;
+        }
         if (!vertex_edge_longer(tri, a, b, 1.2)) {
           if (!vertex_edge_longer(tri, a, b, 0.8)) continue;
           if (measured && measured->contains(edge_key(std::min(a, b), std::max(a, b)))) continue;
         }
-        LocateHint h = tri.hint[a];
         // Four points first (two missed a fine zone between them): an edge that far below the
         // threshold there is not measured again. (The fill's measure, when it took one below
         // the screen, is that of these four points.)
@@ -984,7 +990,21 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
       // other vertices than the fill allows, since a long edge is the worse defect.
       const Vec2 pa = tri.xy[e.a], d = tri.xy[e.b] - tri.xy[e.a];
       Index x = kNone;
+      if (exhaustive) {
+        // Where half of the 8-point measure is reached: a fine zone that one quadrature point
+        // fell into holds most of that measure, and the new vertex lands in it (the walk's own
+        // points, elsewhere, may not see it; its midpoint then lies outside the zone). A zone
+        // narrower than the coarse size next to a vertex is closer to it than the repair's
+        // usual limit: then half of that limit.
+        LocateHint h = tri.hint[e.a];
+        const Vec2 p = pa + d * edge_length_split(ctx.field(), pa, tri.xy[e.b], h, 0.5, 8);
+        for (double limit : {0.35, 0.175}) {
+          x = ins.try_insert(p, t, tri.hint[e.a], limit, 0.25);
+          if (x != kNone) break;
+        }
+      }
       for (double f : {0.5, 1.0 / 3.0, 2.0 / 3.0}) {
+        if (x != kNone) break;
         LocateHint h = tri.hint[e.a];
         bool sh = false;
         const double s = step_for_length(ctx, pa, d, 1.0, f * e.len, h, &sh);

@@ -131,9 +131,10 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps);
 // Last pass for the edges the report would call long (8-point quadrature of the field above
 // ~1.9): splits each at its field midpoint (or a third from either end), with a looser closeness
 // limit than the fill's, in up to max_rounds rounds. Measures the edges whose vertex metrics say
-// longer than 1.2, and those above 0.8 not in `measured` (when given). Returns the vertices added.
+// longer than 1.2, and those above 0.8 not in `measured` (when given); every edge when
+// `exhaustive` (as the quality report measures them all). Returns the vertices added.
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
-                      int max_rounds);
+                      int max_rounds, bool exhaustive = false);
 
 // Triangles flat to rounding (as a reader computes the area from the coordinates, in the stored
 // vertex order: zero, negative, or below 1e-10 of the longest edge squared, though positive to
