@@ -994,12 +994,12 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         // Where half of the 8-point measure is reached: a fine zone that one quadrature point
         // fell into holds most of that measure, and the new vertex lands in it (the walk's own
         // points, elsewhere, may not see it; its midpoint then lies outside the zone). A zone
-        // narrower than the coarse size next to a vertex is closer to it than the repair's
-        // usual limit: then half of that limit.
+        // narrower than the coarse size next to a vertex or the boundary is closer to it than
+        // the repair's usual limits: then half of them.
         LocateHint h = tri.hint[e.a];
         const Vec2 p = pa + d * edge_length_split(ctx.field(), pa, tri.xy[e.b], h, 0.5, 8);
-        for (double limit : {0.35, 0.175}) {
-          x = ins.try_insert(p, t, tri.hint[e.a], limit, 0.25);
+        for (double shrink : {1.0, 0.5}) {
+          x = ins.try_insert(p, t, tri.hint[e.a], 0.35 * shrink, 0.25 * shrink);
           if (x != kNone) break;
         }
       }

@@ -482,6 +482,33 @@ TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
   EXPECT_EQ(runs, 48);
 }
 
+// A circular shock (radius 0.96, normal size 1.1e-4 in a Gaussian core of half-width 0.012,
+// 0.096 along it) across an L-shape. A chord of the size asked along the shock leaves its core
+// by 1.2e-3, 11 normal sizes: no straight unit element follows such a metric (22% of the
+// angles are above 160 degrees), but none may be longer than 2. Observed: max 2.17 when the
+// report's repair kept the usual distance to the boundary (its split point, in the core next
+// to the reentrant side, was refused), 1.86 with half of it as a last try.
+TEST(Adapt, CurvedShockTighterThanItsCurvatureAllowsKeepsEdgesBelowTwo) {
+  BoundaryLoop l;
+  l.points = {{0, 0}, {1, 0}, {1, 0.65}, {0.69, 0.65}, {0.69, 1}, {0, 1}};
+  Domain d;
+  d.loops = {l};
+  auto f = std::make_shared<test::FnField>([](Vec2 p) {
+    const Vec2 q = p - Vec2{1.05, -0.467};
+    const double r = norm(q), dd = (r - 0.96) / 0.012;
+    const double h = 1.1e-4 + (0.096 - 1.1e-4) * (1 - std::exp(-dd * dd)), ht = 0.096;
+    const Vec2 n = q * (1 / r), t{-n.y, n.x};
+    return Metric2::from_sym(Sym2{n.x * n.x / (h * h) + t.x * t.x / (ht * ht),
+                                  n.x * n.y / (h * h) + t.x * t.y / (ht * ht),
+                                  n.y * n.y / (h * h) + t.y * t.y / (ht * ht)});
+  });
+  auto r = adapt({d, f}, AdaptOptions{});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
+  EXPECT_LE(r->report.edge_length.max, 2.0);
+  EXPECT_TRUE(r->warnings.empty()) << r->warnings.front();
+}
+
 // chi on the L-shape: the reentrant corner cuts both fronts. Observed: 4474 vertices, max
 // 1.92 (2.27 before the last-resort flips), 4.3% of angles above 120 degrees.
 TEST(Adapt, ChiOnTheLShapeKeepsEdgesBelowTwo) {
