@@ -149,9 +149,13 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   // Where fronts met, or a fine zone lies inside coarse triangles, split the long edges and
   // advance again from the new points (a few rounds).
   std::vector<Index> seeds;
+  Index scanned = 0;  // vertices below this were there when the previous round scanned
   for (int round = 0; round < 4; ++round) {
     seeds.clear();
-    AMESH_RETURN_IF_ERROR(gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured));
+    const Index nv = tri.num_vertices();
+    AMESH_RETURN_IF_ERROR(
+        gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured, scanned));
+    scanned = nv;
     if (seeds.empty() || round == 3) break;
     AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds, &measured));
   }

@@ -687,7 +687,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
 }
 
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted,
-                       bool measure_hidden, KeySet* measured) {
+                       bool measure_hidden, KeySet* measured, Index since) {
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -717,9 +717,12 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     key = key * 0x9e3779b97f4a7c15ULL + static_cast<std::uint32_t>(sv[2]);
     return measured->insert(key | (std::uint64_t{1} << 63));
   };
+  if (since > 0) {  // the first pass too is confined to what changed since the earlier scan
+    for (Index x = since; x < tri.num_vertices(); ++x) fresh.push_back(x);
+  }
   for (int pass = 0; pass < 32; ++pass) {
     longs.clear();
-    const bool partial = pass > 0;
+    const bool partial = pass > 0 || since > 0;
     if (partial) {
       for (Index t : cand) in_cand[static_cast<std::size_t>(t)] = 0;  // only what was set
       in_cand.resize(static_cast<std::size_t>(tri.num_tri_slots()), 0);

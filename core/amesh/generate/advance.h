@@ -118,9 +118,11 @@ inline std::uint64_t screened_key(std::uint64_t edge) { return edge | (std::uint
 // when given.
 // `measured` (optional) remembers the edges already measured by quadrature across calls, so an
 // edge that survives from one call to the next is not measured again.
+// With `since` > 0, only the triangles around the vertices numbered `since` and above (those
+// inserted after an earlier call scanned the mesh) and their neighbours are examined.
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
                        std::vector<Index>* inserted = nullptr, bool measure_hidden = true,
-                       KeySet* measured = nullptr);
+                       KeySet* measured = nullptr, Index since = 0);
 
 // Last resort for edges still longer than the fill's threshold (their splits were refused: a
 // vertex lies close to every split point): flips each into the quad's other diagonal when that
