@@ -163,12 +163,14 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   ctx.progress("reconnect", 0.0, tri.num_vertices());
   const auto poll = [&ctx] { return ctx.cancelled(1); };
   stats.flips += gen::reconnect_all(tri, 8, poll);
-  stats.flips += gen::flip_long_edges(tri, ctx, 4);
+  // The vertices stay where they are until the smoothing: edge lengths are measured once.
+  gen::EdgeLengthMemo lengths;
+  stats.flips += gen::flip_long_edges(tri, ctx, 4, &lengths);
   // Flat triangles first, so that the edges their flips make long are split by the repair;
   // again last, since a flat triangle is worse than a long edge.
   stats.flips += gen::flip_flat_triangles(tri, 4);
   if (gen::repair_long_edges(tri, ctx, stats, &measured, 4) > 0) {
-    stats.flips += gen::flip_long_edges(tri, ctx, 4);
+    stats.flips += gen::flip_long_edges(tri, ctx, 4, &lengths);
     stats.flips += gen::flip_flat_triangles(tri, 4);
   }
   if (ctx.was_cancelled()) return cancelled("cancelled while reconnecting");

@@ -849,8 +849,9 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
   return {};
 }
 
-int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps) {
+int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps, EdgeLengthMemo* memo) {
   const auto measured = [&](Index a, Index b) {
+    if (memo) return memo->get(tri, ctx.field(), a, b);
     LocateHint h = tri.hint[a];
     return edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
   };

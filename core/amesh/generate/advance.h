@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "amesh/generate/context.h"
@@ -128,7 +129,27 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
 // vertex lies close to every split point): flips each into the quad's other diagonal when that
 // is shorter, both measured along the edge in the field. Run after the last reconnection
 // sweep, which would undo it. Returns the flips.
-int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps);
+// With `memo`, each directed edge's 8-point length is measured once across calls (the
+// vertices must not move in between): the same flips, fewer metric evaluations.
+class EdgeLengthMemo;
+int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps, EdgeLengthMemo* memo = nullptr);
+
+// 8-point lengths (edge_length) of directed edges a -> b, measured from a with a's locate hint,
+// remembered by (a, b): valid while no vertex moves.
+class EdgeLengthMemo {
+ public:
+  double get(const Tri& tri, const MetricField& field, Index a, Index b) {
+    const auto [it, fresh] = map_.try_emplace(edge_key(a, b), 0.0);
+    if (fresh) {
+      LocateHint h = tri.hint[a];
+      it->second = edge_length(field, tri.xy[a], tri.xy[b], h, 8);
+    }
+    return it->second;
+  }
+
+ private:
+  std::unordered_map<std::uint64_t, double> map_;
+};
 
 // Last pass for the edges the report would call long (8-point quadrature of the field above
 // ~1.9): splits each at its field midpoint (or a third from either end), with a looser closeness

@@ -377,12 +377,24 @@ TEST(Reconnect, FlipLongEdgesLaterSweepsScanOnlyWhatCanFlip) {
     const Mesh mesh = fixtures::jittered_grid(24, 0.3, 9);
     Tri a = test::grid_tri(mesh, field);
     Tri b = a;
+    Tri m = a;
     const int fa = gen::flip_long_edges(a, c.ctx, sweeps);
     const int fb = flip_long_edges_every_triangle(b, c.ctx, sweeps);
     EXPECT_EQ(fa, fb);
     EXPECT_EQ(a.v, b.v);
     EXPECT_EQ(a.nbr, b.nbr);
     EXPECT_EQ(gen::check_tri(a), "");
+    // With the lengths remembered across two calls (the second finds nothing left to flip,
+    // as a second full scan would): the same flips.
+    gen::EdgeLengthMemo memo;
+    const int fm = gen::flip_long_edges(m, c.ctx, sweeps, &memo);
+    EXPECT_EQ(fm, fa);
+    EXPECT_EQ(m.v, a.v);
+    EXPECT_EQ(m.nbr, a.nbr);
+    Tri again = m;
+    EXPECT_EQ(gen::flip_long_edges(m, c.ctx, sweeps, &memo),
+              gen::flip_long_edges(again, c.ctx, sweeps));
+    EXPECT_EQ(m.v, again.v);
     if (sweeps == 1) first = fa;
     most = std::max(most, fa);
   }
