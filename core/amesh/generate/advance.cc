@@ -717,6 +717,9 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     key = key * 0x9e3779b97f4a7c15ULL + static_cast<std::uint32_t>(sv[2]);
     return measured->insert(key | (std::uint64_t{1} << 63));
   };
+  // The first full scan adds up to a key per triangle and per edge to `measured`.
+  if (measured && since == 0 && measure_hidden)
+    measured->reserve(measured->size() + 3 * static_cast<std::size_t>(tri.num_tri_slots()));
   if (since > 0) {  // the first pass too is confined to what changed since the earlier scan
     for (Index x = since; x < tri.num_vertices(); ++x) fresh.push_back(x);
   }

@@ -77,6 +77,12 @@ class KeySet {
     return false;
   }
   std::size_t size() const { return size_; }
+  // Room for n keys in all without growing (at most half the slots used, as insert keeps).
+  void reserve(std::size_t n) {
+    std::size_t want = 1024;
+    while (want < 2 * n) want *= 2;
+    if (want > slots_.size()) rehash(want);
+  }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
@@ -86,9 +92,10 @@ class KeySet {
     key ^= key >> 33;
     return static_cast<std::size_t>(key) & (slots_.size() - 1);
   }
-  void grow() {
+  void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
+  void rehash(std::size_t slots) {
     std::vector<std::uint64_t> old = std::move(slots_);
-    slots_.assign(old.empty() ? 1024 : 2 * old.size(), kEmpty);
+    slots_.assign(slots, kEmpty);
     size_ = 0;
     for (std::uint64_t k : old)
       if (k != kEmpty) insert(k);
