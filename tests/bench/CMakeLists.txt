@@ -3,6 +3,14 @@ find_package(CLI11 REQUIRED)
 add_executable(amesh_bench amesh_bench.cc bamg_runner.cc)
 target_link_libraries(amesh_bench PRIVATE amesh::core CLI11::CLI11)
 amesh_warnings(amesh_bench)
+add_executable(amesh_stress amesh_stress.cc)
+target_link_libraries(amesh_stress PRIVATE amesh::core CLI11::CLI11)
+amesh_warnings(amesh_stress)
+
+# stress_sweep: 60 random domain/metric cases (README "Benchmarks"), a few seconds; fails when a
+# run errors or a mesh is invalid (long edges a metric forces are flagged, not failed).
+add_test(NAME stress_sweep COMMAND amesh_stress --seeds 60)
+set_tests_properties(stress_sweep PROPERTIES TIMEOUT 300)
 
 # bench_smoke (label "bench", opt-in: runs with AMESH_BENCH_TESTS=1, else skipped) keeps the
 # bench from rotting: one small case table (diag from the background, AP aligned, triangles and

@@ -1,0 +1,333 @@
+// amesh_stress: random domains and metrics of the kinds a solver sends, through adapt() with
+// its defaults, one line each and a summary. Not a benchmark of speed: a sweep for the cases the
+// paper's four do not cover (the "other domains, holes, boundary layers, shocks").
+//
+//   amesh_stress                        # seeds 0..199, every kind, analytic metrics
+//   amesh_stress --seeds 50 --first 200 # seeds 200..249
+//   amesh_stress --kind cshock          # one kind of metric only
+//   amesh_stress --background 200       # each metric sampled on a 200x200 background mesh
+//   amesh_stress --quads --gradation 1.3
+//   amesh_stress --out DIR              # write the meshes of the flagged cases (.mesh)
+//
+// Domains: the unit square; an L-shape with a random reentrant corner; a channel 1 x w
+// (w in [0.02, 0.1]); the square with 1-3 round holes (radius 0.02-0.15, 24-95 sides). Metrics
+// (hmax in [0.02, 0.1]): a straight shock (normal size 1e-4..5e-3 in a Gaussian core of
+// half-width 0.002-0.03), a circular shock (centre in [-0.5, 1.5]^2, radius 0.2-1), a boundary
+// layer on the walls and holes (first size 1e-4..2e-3, growth 0.1-0.5 per unit distance), the
+// |Hessian| metric of a wavy tanh front (as the paper's chi: c = 2/9, eps 0.002-0.01, slope
+// 30-200, amplitude 0-0.3), two crossing straight shocks (the metrics intersected).
+//
+// A case is flagged (<<<) when its mesh is invalid, its longest edge is above 2 in the metric
+// (the report's 8-point measure, as evaluate.py), or a quad is not strictly convex. Exit
+// status 1 when a run fails or a mesh is invalid; flagged long edges alone do not fail it
+// (a metric can ask for what no mesh gives: the report's warning says where).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "amesh/generate/adapt.h"
+#include "amesh/metric/analytic_field.h"
+#include "amesh/metric/background_field.h"
+#include "amesh/metric/metric_field.h"
+
+namespace {
+
+using namespace amesh;
+constexpr double kPi = std::numbers::pi;
+
+class FnField final : public MetricField {
+ public:
+  explicit FnField(std::function<Metric2(Vec2)> f) : f_(std::move(f)) {}
+  Metric2 at(Vec2 p, LocateHint&) const override { return f_(p); }
+  using MetricField::at;
+  std::string describe() const override { return "stress"; }
+
+ private:
+  std::function<Metric2(Vec2)> f_;
+};
+
+// Size hn along the unit normal n, ht across it.
+Metric2 aniso(Vec2 n, double hn, double ht) {
+  const Vec2 t{-n.y, n.x};
+  const double a = 1 / (hn * hn), b = 1 / (ht * ht);
+  return Metric2::from_sym(Sym2{a * n.x * n.x + b * t.x * t.x, a * n.x * n.y + b * t.x * t.y,
+                                a * n.y * n.y + b * t.y * t.y});
+}
+
+BoundaryLoop circle(Vec2 c, double r, int n) {
+  BoundaryLoop h;
+  for (int i = 0; i < n; ++i) {
+    const double a = -2 * kPi * i / n;
+    h.points.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+  return h;
+}
+
+const char* const kKinds[] = {"shock", "cshock", "blayer", "tanh", "xshock"};
+
+struct Case {
+  Domain domain;
+  std::string domain_name, metric_name;
+  std::shared_ptr<const MetricField> field;
+};
+
+Case make_case(int seed, int kind_override) {
+  std::mt19937 rng(static_cast<std::uint32_t>(seed));
+  std::uniform_real_distribution<double> unit(0, 1);
+  const auto u = [&](double a, double b) { return a + (b - a) * unit(rng); };
+  const auto log_u = [&](double a, double b) { return std::exp(u(std::log(a), std::log(b))); };
+  Case c;
+  std::vector<std::pair<Vec2, double>> holes;
+  char buf[160];
+  switch (rng() % 5) {
+    case 0:
+      c.domain = Domain::unit_square();
+      c.domain_name = "square";
+      break;
+    case 1: {
+      const double cx = u(0.3, 0.7), cy = u(0.3, 0.7);
+      BoundaryLoop l;
+      l.points = {{0, 0}, {1, 0}, {1, cy}, {cx, cy}, {cx, 1}, {0, 1}};
+      c.domain.loops = {l};
+      std::snprintf(buf, sizeof buf, "L(%.2f,%.2f)", cx, cy);
+      c.domain_name = buf;
+      break;
+    }
+    case 2: {
+      const double w = u(0.02, 0.1);
+      c.domain = Domain::rectangle({0, 0}, {1, w});
+      std::snprintf(buf, sizeof buf, "channel %.3f", w);
+      c.domain_name = buf;
+      break;
+    }
+    default: {
+      c.domain = Domain::unit_square();
+      const int want = 1 + static_cast<int>(rng() % 3);
+      for (int tries = 0; static_cast<int>(holes.size()) < want && tries < 100; ++tries) {
+        const double r = u(0.02, 0.15);
+        const Vec2 ctr{u(r + 0.03, 1 - r - 0.03), u(r + 0.03, 1 - r - 0.03)};
+        bool ok = true;
+        for (const auto& h : holes) ok = ok && norm(ctr - h.first) >= r + h.second + 0.03;
+        if (ok) holes.push_back({ctr, r});
+      }
+      for (const auto& h : holes)
+        c.domain.loops.push_back(circle(h.first, h.second, 24 + static_cast<int>(rng() % 72)));
+      c.domain_name = std::to_string(holes.size()) + " holes";
+    }
+  }
+  Vec2 lo, hi;
+  c.domain.bounds(lo, hi);
+  int kind = static_cast<int>(rng() % 5);
+  if (kind_override >= 0) kind = kind_override;
+  const double hmax = u(0.02, 0.1);
+  std::function<Metric2(Vec2)> f;
+  if (kind == 0) {
+    const double ang = u(0, kPi), hn = log_u(1e-4, 5e-3), w = u(0.002, 0.03);
+    const Vec2 n{std::cos(ang), std::sin(ang)}, o{u(lo.x, hi.x), u(lo.y, hi.y)};
+    f = [=](Vec2 p) {
+      const double d = dot(p - o, n) / w;
+      return aniso(n, hn + (hmax - hn) * (1 - std::exp(-d * d)), hmax);
+    };
+    std::snprintf(buf, sizeof buf, "shock hn %.1e w %.3f", hn, w);
+  } else if (kind == 1) {
+    const Vec2 o{u(-0.5, 1.5), u(-0.5, 1.5)};
+    const double R = u(0.2, 1.0), hn = log_u(1e-4, 5e-3), w = u(0.002, 0.03);
+    f = [=](Vec2 p) {
+      const Vec2 q = p - o;
+      const double r = std::max(1e-12, norm(q)), d = (r - R) / w;
+      return aniso(q * (1 / r), hn + (hmax - hn) * (1 - std::exp(-d * d)), hmax);
+    };
+    std::snprintf(buf, sizeof buf, "cshock hn %.1e w %.3f R %.2f", hn, w, R);
+  } else if (kind == 2) {
+    const double h0 = log_u(1e-4, 2e-3), g = u(0.1, 0.5);
+    const bool walls = holes.empty() || c.domain_name.rfind("channel", 0) == 0;
+    f = [=](Vec2 p) {
+      double best = INFINITY;
+      Vec2 n{0, 1};
+      for (const auto& h : holes) {
+        const Vec2 q = p - h.first;
+        const double r = std::max(norm(q), 1e-12), d = std::max(0.0, r - h.second);
+        if (d < best) {
+          best = d;
+          n = q * (1 / r);
+        }
+      }
+      const double dy = std::min(p.y - lo.y, hi.y - p.y);
+      if (walls && dy < best) {
+        best = std::max(dy, 0.0);
+        n = {0, 1};
+      }
+      const double hn = std::min(hmax, h0 + g * best);
+      return aniso(n, hn, std::min(hmax, std::max(hn, 0.01 + g * best)));
+    };
+    std::snprintf(buf, sizeof buf, "blayer h0 %.1e g %.2f", h0, g);
+  } else if (kind == 3) {
+    const double k = u(30, 200), A = u(0, 0.3), om = u(1, 8), y0 = u(0.3, 0.7),
+                 eps = u(0.002, 0.01);
+    f = [=](Vec2 p) {
+      const double s = A * std::sin(om * p.x), ds = A * om * std::cos(om * p.x);
+      const double v = k * (p.y - lo.y - y0 * (hi.y - lo.y) - s);
+      const double t = std::tanh(v), d1 = 1 - t * t, d2 = -2 * t * d1;
+      // f = tanh(v), v_x = -k s', v_y = k, v_xx = -k s''
+      const double vx = -k * ds, vy = k;
+      const Sym2 hess{d2 * vx * vx + d1 * k * A * om * om * std::sin(om * p.x), d2 * vx * vy,
+                      d2 * vy * vy};
+      const SymEigen e = eigen_sym(hess);
+      const auto clip = [&](double l) {
+        return std::clamp((2.0 / 9.0) / eps * std::abs(l), 1 / (hmax * hmax), 1e8);
+      };
+      return Metric2::from_sym(from_eigen_sym(clip(e.lambda1), clip(e.lambda2), e.phi));
+    };
+    std::snprintf(buf, sizeof buf, "tanh k %.0f A %.2f om %.1f eps %.4f", k, A, om, eps);
+  } else {
+    const double a1 = u(0, kPi), a2 = a1 + u(0.3, kPi - 0.3), hn = log_u(3e-4, 5e-3),
+                 w = u(0.003, 0.02);
+    const Vec2 n1{std::cos(a1), std::sin(a1)}, n2{std::cos(a2), std::sin(a2)},
+        o{u(lo.x, hi.x), u(lo.y, hi.y)};
+    f = [=](Vec2 p) {
+      const double d1 = dot(p - o, n1) / w, d2 = dot(p - o, n2) / w;
+      return intersect(aniso(n1, hn + (hmax - hn) * (1 - std::exp(-d1 * d1)), hmax),
+                       aniso(n2, hn + (hmax - hn) * (1 - std::exp(-d2 * d2)), hmax));
+    };
+    std::snprintf(buf, sizeof buf, "xshock hn %.1e w %.3f", hn, w);
+  }
+  c.metric_name = buf;
+  c.field = std::make_shared<FnField>(std::move(f));
+  return c;
+}
+
+// The field sampled on an n x n grid mesh of the domain's box (log-Euclidean interpolation).
+std::shared_ptr<const MetricField> on_background(const Case& c, int n) {
+  Vec2 lo, hi;
+  c.domain.bounds(lo, hi);
+  Mesh g = unit_square_grid(n);
+  for (Vec2& p : g.xy) p = {lo.x + (hi.x - lo.x) * p.x, lo.y + (hi.y - lo.y) * p.y};
+  std::vector<Metric2> ms;
+  ms.reserve(g.xy.size());
+  LocateHint h;
+  for (const Vec2& p : g.xy) ms.push_back(c.field->at(p, h));
+  auto bg = BackgroundField::create(std::move(g), std::move(ms));
+  if (!bg) return nullptr;
+  return *bg;
+}
+
+int strictly_convex_violations(const Mesh& m) {
+  int bad = 0;
+  for (const auto& q : m.quad) {
+    for (int k = 0; k < 4; ++k) {
+      const Vec2 a = m.xy[q[k]], b = m.xy[q[(k + 1) % 4]], c = m.xy[q[(k + 2) % 4]];
+      if (!(cross(b - a, c - b) > 0)) {
+        ++bad;
+        break;
+      }
+    }
+  }
+  return bad;
+}
+
+void write_mesh(const std::filesystem::path& path, const Mesh& m) {
+  std::ofstream os(path);
+  os.precision(17);
+  os << "MeshVersionFormatted 2\nDimension 2\nVertices\n" << m.xy.size() << "\n";
+  for (const Vec2& p : m.xy) os << p.x << " " << p.y << " 0\n";
+  os << "Triangles\n" << m.tri.size() << "\n";
+  for (const auto& t : m.tri) os << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << " 0\n";
+  if (!m.quad.empty()) {
+    os << "Quadrilaterals\n" << m.quad.size() << "\n";
+    for (const auto& q : m.quad)
+      os << q[0] + 1 << " " << q[1] + 1 << " " << q[2] + 1 << " " << q[3] + 1 << " 0\n";
+  }
+  os << "End\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"amesh stress sweep: random domains and metrics through adapt()"};
+  int seeds = 200, first = 0, background = 0;
+  std::string kind = "all", out;
+  bool quads = false;
+  double gradation = 0;
+  app.add_option("--seeds", seeds, "number of cases")->check(CLI::Range(1, 1000000));
+  app.add_option("--first", first, "first seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--kind", kind, "all | shock | cshock | blayer | tanh | xshock");
+  app.add_option("--background", background,
+                 "sample each metric on an n x n background mesh (0: analytic)")
+      ->check(CLI::Range(0, 2000));
+  app.add_flag("--quads", quads, "quad-dominant output");
+  app.add_option("--gradation", gradation, "AdaptOptions::gradation (0: off)");
+  app.add_option("--out", out, "write the flagged cases' meshes here");
+  CLI11_PARSE(app, argc, argv);
+  int kind_override = -1;
+  if (kind != "all") {
+    for (int k = 0; k < 5; ++k)
+      if (kind == kKinds[k]) kind_override = k;
+    if (kind_override < 0) {
+      std::fprintf(stderr, "unknown --kind %s\n", kind.c_str());
+      return 2;
+    }
+  }
+  if (!out.empty()) std::filesystem::create_directories(out);
+  int failed = 0, invalid = 0, flagged = 0, runs = 0;
+  double sum120 = 0, sum160 = 0, sum_al = 0;
+  long long vertices = 0;
+  for (int seed = first; seed < first + seeds; ++seed) {
+    Case c = make_case(seed, kind_override);
+    std::shared_ptr<const MetricField> field =
+        background > 0 ? on_background(c, background) : c.field;
+    if (!field) {
+      std::printf("seed %4d  background field refused\n", seed);
+      ++failed;
+      continue;
+    }
+    AdaptOptions opt;
+    opt.quad_dominant = quads;
+    opt.gradation = gradation;
+    opt.max_vertices = 2'000'000;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = adapt({c.domain, field}, opt);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!r) {
+      std::printf("seed %4d %-14s %-34s ERROR %s\n", seed, c.domain_name.c_str(),
+                  c.metric_name.c_str(), r.status().to_string().c_str());
+      ++failed;
+      continue;
+    }
+    const QualityReport& q = r->report;
+    const int nonconvex = strictly_convex_violations(r->mesh);
+    const bool bad = !q.validity.ok || q.edge_length.max > 2.0 || nonconvex > 0;
+    ++runs;
+    invalid += q.validity.ok ? 0 : 1;
+    flagged += bad ? 1 : 0;
+    sum120 += q.angles.pct_gt120;
+    sum160 += q.angles.pct_gt160;
+    sum_al += q.alignment.pct_within_10deg;
+    vertices += q.vertices;
+    std::printf(
+        "seed %4d %-14s %-34s nv %7lld valid %d >120 %5.2f >160 %5.2f max l_M %.2f aligned "
+        "%5.1f",
+        seed, c.domain_name.c_str(), c.metric_name.c_str(), static_cast<long long>(q.vertices),
+        q.validity.ok ? 1 : 0, q.angles.pct_gt120, q.angles.pct_gt160, q.edge_length.max,
+        q.alignment.pct_within_10deg);
+    if (quads) std::printf(" quads %zu non-convex %d", r->mesh.quad.size(), nonconvex);
+    std::printf(" %.3f s%s\n", s, bad ? "  <<<" : "");
+    if (bad && !out.empty())
+      write_mesh(std::filesystem::path(out) / ("seed" + std::to_string(seed) + ".mesh"), r->mesh);
+  }
+  std::printf(
+      "\n%d runs, %d failed, %d invalid, %d flagged (invalid, an edge above 2, or a non-convex "
+      "quad); mean %% of angles > 120: %.2f, > 160: %.2f; mean %% aligned: %.1f; %lld vertices\n",
+      runs, failed, invalid, flagged, runs ? sum120 / runs : 0.0, runs ? sum160 / runs : 0.0,
+      runs ? sum_al / runs : 0.0, vertices);
+  return failed > 0 || invalid > 0 ? 1 : 0;
+}
