@@ -194,12 +194,15 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
     result.report = compute_quality(result.mesh, *input.metric);
     // The report measures every edge (8-point quadrature, as evaluate.py does). An edge it
     // finds longer than 2 crosses a fine zone that lies between the points of the cheaper
-    // measures above (a shock narrower than the coarse size): every edge is measured that way
-    // now, the long ones split, and the mesh reported again (within the report's stage).
+    // measures above (a shock narrower than the coarse size): those edges are split, the
+    // edges around the new points measured that way too, and the mesh reported again (within
+    // the report's stage).
     if (result.report.edge_length.max > 2.0) {
       ctx.progress("report", 0.5, tri.num_vertices());
       for (int pass = 0; pass < 2 && result.report.edge_length.max > 2.0; ++pass) {
-        if (gen::repair_long_edges(tri, ctx, stats, nullptr, 4, true) == 0) break;
+        if (gen::repair_long_edges(tri, ctx, stats, nullptr, 4, true,
+                                   &result.report.edge_length.longer_than_2) == 0)
+          break;
         stats.flips += gen::flip_long_edges(tri, ctx, 4);
         stats.flips += gen::flip_flat_triangles(tri, 4);
         if (ctx.was_cancelled()) return cancelled("cancelled while repairing long edges");

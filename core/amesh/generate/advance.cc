@@ -922,7 +922,9 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps, EdgeLengthMemo* memo
 namespace amesh::gen {
 
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
-                      int max_rounds, bool exhaustive) {
+                      int max_rounds, bool exhaustive,
+                      const std::vector<std::array<Index, 2>>* seeds) {
+  if (seeds) exhaustive = true;
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -935,7 +937,19 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
     longs.clear();
     // After the first round only the edges near the points just inserted can have changed.
     cand.clear();
-    if (round == 0) {
+    if (round == 0 && seeds) {
+      for (const auto& e : *seeds) {
+        if (e[0] < 0 || e[1] < 0 || e[0] >= tri.num_vertices() || e[1] >= tri.num_vertices())
+          continue;
+        const Index t = triangle_with_edge(tri, e[0], e[1], ring);
+        if (t == kNone) continue;
+        cand.push_back(t);  // and its neighbours, whose edges the splits will change
+        for (Index u : tri.nbr[t])
+          if (u != kNone) cand.push_back(u);
+      }
+      std::sort(cand.begin(), cand.end());
+      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+    } else if (round == 0) {
       for (Index t = 0; t < tri.num_tri_slots(); ++t) cand.push_back(t);
     } else {
       for (Index x : fresh) {
@@ -959,8 +973,8 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         const Index u = tri.nbr[t][j];
         if (tri.constrained(t, j)) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
-        if (round == 0 ? (u != kNone && u < t)
-                       : !seen.insert(edge_key(std::min(a, b), std::max(a, b))))
+        if (round == 0 && !seeds ? (u != kNone && u < t)
+                                 : !seen.insert(edge_key(std::min(a, b), std::max(a, b))))
           continue;
         // Measured as the report measures (8-point quadrature of the field): the edges the
         // vertex metrics call long, and those near unit that no earlier pass has measured

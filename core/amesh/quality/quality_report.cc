@@ -408,13 +408,19 @@ void edge_stats(const Mesh& mesh, const MetricField& field, const EdgeTable& et,
     double sum = 0.0, mn = std::numeric_limits<double>::infinity(), mx = -mn;
     std::int64_t unit = 0, lt = 0, gt = 0;
     const double sq2 = std::sqrt(2.0), isq2 = 1.0 / sq2;
-    for (double l : len) {
+    constexpr std::size_t kMaxListed = 10000;
+    for (std::size_t i = 0; i < ne; ++i) {
+      const double l = len[i];
       sum += l;
       mn = std::min(mn, l);
       mx = std::max(mx, l);
       unit += (l >= isq2 && l <= sq2);
       lt += l < 0.5;
       gt += l > 2.0;
+      if (l > 2.0 && s.longer_than_2.size() < kMaxListed) {
+        const Index a = et.edges[i][0], b = et.edges[i][1];
+        s.longer_than_2.push_back({std::min(a, b), std::max(a, b)});
+      }
     }
     s.mean = sum / n;
     double var = 0.0;

@@ -62,6 +62,9 @@ struct QualityReport {
     double mean = 0, median = 0, min = 0, max = 0, std = 0;
     double pct_unit = 0;  // % within [1/sqrt2, sqrt2]
     double pct_lt_half = 0, pct_gt_2 = 0;
+    // The edges longer than 2 (vertex indices, ascending within a pair; the first 10000 in edge
+    // order): where the mesh falls short of the metric. Not serialised.
+    std::vector<std::array<Index, 2>> longer_than_2;
   } edge_length;
 
   struct Quality {  // metric quality of triangles

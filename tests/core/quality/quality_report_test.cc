@@ -65,10 +65,17 @@ TEST(QualityReport, ConstantMetricLengthsAndQualityInClosedForm) {
   EXPECT_DOUBLE_EQ(r.edge_length.pct_unit, 0.0);
   EXPECT_DOUBLE_EQ(r.edge_length.pct_lt_half, 0.0);
   EXPECT_DOUBLE_EQ(r.edge_length.pct_gt_2, 20.0);  // the diagonal only
+  ASSERT_EQ(r.edge_length.longer_than_2.size(), 1u);
+  EXPECT_EQ(r.edge_length.longer_than_2[0], (std::array<Index, 2>{0, 2}));
   // h = 0.8: sides 1.25 (in [1/sqrt2, sqrt2]), diagonal 1.77.
   const QualityReport r8 = compute_quality(square_pair(), ConstantField(Metric2::isotropic(0.8)));
   EXPECT_DOUBLE_EQ(r8.edge_length.pct_unit, 80.0);
   EXPECT_DOUBLE_EQ(r8.edge_length.pct_gt_2, 0.0);
+  EXPECT_TRUE(r8.edge_length.longer_than_2.empty());
+  // h = 0.4: all five (sides 2.5, diagonal 3.54), each once with its smaller vertex first.
+  const QualityReport r4 = compute_quality(square_pair(), ConstantField(Metric2::isotropic(0.4)));
+  ASSERT_EQ(r4.edge_length.longer_than_2.size(), 5u);
+  for (const auto& e : r4.edge_length.longer_than_2) EXPECT_LT(e[0], e[1]);
   // Right isosceles: Q = 4 sqrt3 (0.5 * 4) / (4 + 4 + 8) = sqrt3 / 2, whatever the scale.
   EXPECT_NEAR(r.quality.mean, kSqrt3 / 2, 1e-14);
   EXPECT_NEAR(r.quality.min, kSqrt3 / 2, 1e-14);
