@@ -1,6 +1,7 @@
 #include "amesh/generate/initial.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <deque>
 
 #include "amesh/geometry/predicates.h"
@@ -49,6 +50,54 @@ Start find_start(const Tri& tri, Index a, Index b, std::vector<Index>& fan) {
     }
   }
   return s;
+}
+
+// Up to this many boundary points the loop order is kept (its fans stay small).
+constexpr std::size_t kLoopOrderUpTo = 4096;
+
+// Morton (Z-order) key of p in the box [lo, lo + span]^2, 16 bits per coordinate.
+std::uint32_t morton(Vec2 p, Vec2 lo, double span) {
+  const auto q = [&](double v) {
+    const double f = span > 0 ? (v / span) : 0.0;
+    return static_cast<std::uint32_t>(std::clamp(f, 0.0, 1.0) * 65535.0);
+  };
+  std::uint32_t x = q(p.x - lo.x), y = q(p.y - lo.y), key = 0;
+  for (int b = 0; b < 16; ++b) key |= ((x >> b) & 1u) << (2 * b) | ((y >> b) & 1u) << (2 * b + 1);
+  return key;
+}
+
+// The order in which to insert the points: 0..n-1 up to `loop_up_to` points; beyond, a
+// biased randomised insertion order (a fixed-seed shuffle cut into rounds of doubling size,
+// each round in Z-order, so walks stay short): deterministic.
+std::vector<Index> insertion_order(const std::vector<Vec2>& xy, std::size_t loop_up_to) {
+  const std::size_t n = xy.size();
+  std::vector<Index> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<Index>(i);
+  if (n <= loop_up_to) return order;
+  std::uint64_t state = 0x853c49e6748fea9bULL;  // splitmix64, fixed seed
+  const auto next = [&state] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[next() % (i + 1)]);
+  Vec2 lo = xy[0], hi = xy[0];
+  for (const Vec2& p : xy) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  }
+  const double span = std::max(hi.x - lo.x, hi.y - lo.y);
+  std::vector<std::uint32_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = morton(xy[i], lo, span);
+  for (std::size_t begin = 0, size = 64; begin < n; begin += size, size *= 2) {
+    const auto b = order.begin() + static_cast<std::ptrdiff_t>(begin);
+    const auto e = order.begin() + static_cast<std::ptrdiff_t>(std::min(n, begin + size));
+    std::stable_sort(b, e, [&](Index x, Index y) {
+      return key[static_cast<std::size_t>(x)] < key[static_cast<std::size_t>(y)];
+    });
+  }
+  return order;
 }
 
 bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
@@ -100,10 +149,15 @@ Expected<Tri> initial_triangulation(const BoundaryPoints& bp, Context& ctx) {
   tri.nbr[t0][1] = t1;  // edge (b2, b0)
   tri.nbr[t1][2] = t0;  // edge (b0, b2)
 
-  // Insert the boundary points in loop order (spatially coherent walks).
+  // Insert the boundary points in loop order (spatially coherent walks), or, for many points,
+  // in a biased randomised order (Amenta, Choi & Rote): in loop order each point lands next to
+  // the last one, in the fan the boundary so far makes with the box, and its insertion flips
+  // a number of edges that grows with the points before it (quadratic: 20k boundary points
+  // took 2.0 s).
   std::vector<std::pair<Index, int>> stack;
   Index last = t0;
-  for (Index i = 0; i < nb; ++i) {
+  const std::vector<Index> order = insertion_order(bp.xy, kLoopOrderUpTo);
+  for (const Index i : order) {
     if (ctx.cancelled(256)) return cancelled("cancelled during the initial triangulation");
     WalkResult w = tri.walk(last, tri.xy[i]);
     if (w.kind == WalkResult::kOnVertex) {

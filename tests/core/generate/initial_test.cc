@@ -189,6 +189,22 @@ TEST(Initial, NearlyCollinearPoints) {
   check_initial({q}, "flat wedge");
 }
 
+TEST(Initial, ManyBoundaryPointsInARandomisedOrder) {
+  // Beyond 4096 points the boundary goes in in a randomised order (in loop order each point
+  // flipped a fan that grew with the points before it: 20k points took 2.0 s, 40k 6 s): the
+  // same checks, on a square with 6000 points per side and on the comb with 20k points
+  // (slots the Delaunay triangulation cuts across).
+  check_initial({subdivide({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1.0 / 6000)}, "square 24k");
+  std::vector<Vec2> comb{{0, 0}, {30, 0}, {30, 1}};
+  for (int i = 29; i >= 0; --i) {
+    comb.push_back({i + 0.5, 1});
+    comb.push_back({i + 0.5, 10});
+    comb.push_back({static_cast<double>(i), 10});
+    comb.push_back({static_cast<double>(i), 1});
+  }
+  check_initial({subdivide(comb, 0.03)}, "comb 20k");
+}
+
 TEST(Initial, RejectsDuplicateAndThroughPoints) {
   test::Ctx c(test::constant_field(Metric2()));
   {
