@@ -100,40 +100,9 @@ void warn_long_edges(AdaptResult& result, const MetricField& field) {
   result.warnings.emplace_back(buf);
 }
 
-}  // namespace
-
-Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options,
-                            const ProgressFn& progress, const CancelFn& cancel) {
-  if (!input.metric) return invalid_argument("no metric field given");
-  AMESH_RETURN_IF_ERROR(validate_options(options));
-  AMESH_RETURN_IF_ERROR(input.domain.validate());
-  AdaptResult result;
-  StageClock clock(result.timings);
-  std::shared_ptr<const MetricField> field = input.metric;
-  if (options.gradation > 1.0) {
-    // Gradation bounds the metric's growth along edges, which needs a mesh to grade on: the
-    // metric is sampled on a first mesh generated for it, graded there (mmg's hgrad / BAMG's
-    // ratio), and the final mesh generated from that background.
-    AdaptOptions first = options;
-    first.gradation = 0.0;
-    first.compute_report = false;
-    first.quad_dominant = false;
-    AMESH_ASSIGN_OR_RETURN(AdaptResult pre, adapt(input, first, progress, cancel));
-    std::vector<Metric2> metrics(pre.mesh.xy.size());
-    LocateHint h;
-    for (std::size_t i = 0; i < metrics.size(); ++i) {
-      metrics[i] = input.metric->at(pre.mesh.xy[i], h);
-      if (options.hmin > 0 || options.hmax > 0)
-        metrics[i] = metrics[i].clipped(options.hmin, options.hmax);
-    }
-    AMESH_RETURN_IF_ERROR(apply_gradation(pre.mesh, metrics, options.gradation));
-    AMESH_ASSIGN_OR_RETURN(auto bg,
-                           BackgroundField::create(std::move(pre.mesh), std::move(metrics)));
-    field = std::shared_ptr<const MetricField>(std::move(bg));
-    clock.lap("gradation");
-  }
-  gen::Context ctx(*field, options, progress, cancel);
-
+// Everything after the metric field is settled: boundary to report, into `result`.
+Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Context& ctx,
+                AdaptResult& result, StageClock& clock) {
   ctx.progress("boundary", 0.0, 0);
   AMESH_ASSIGN_OR_RETURN(gen::BoundaryPoints bp, gen::discretize_boundary(input.domain, ctx));
   clock.lap("boundary");
@@ -221,6 +190,53 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
                      {"fill_inserted", static_cast<double>(stats.fill_inserted)},
                      {"merged", static_cast<double>(stats.merged)},
                      {"flips", static_cast<double>(stats.flips)}};
+  return {};
+}
+
+}  // namespace
+
+Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options,
+                            const ProgressFn& progress, const CancelFn& cancel) {
+  if (!input.metric) return invalid_argument("no metric field given");
+  AMESH_RETURN_IF_ERROR(validate_options(options));
+  AMESH_RETURN_IF_ERROR(input.domain.validate());
+  AdaptResult result;
+  StageClock clock(result.timings);
+  std::shared_ptr<const MetricField> field = input.metric;
+  if (options.gradation > 1.0) {
+    // Gradation bounds the metric's growth along edges, which needs a mesh to grade on: the
+    // metric is sampled on a first mesh generated for it, graded there (mmg's hgrad / BAMG's
+    // ratio), and the final mesh generated from that background.
+    AdaptOptions first = options;
+    first.gradation = 0.0;
+    first.compute_report = false;
+    first.quad_dominant = false;
+    AMESH_ASSIGN_OR_RETURN(AdaptResult pre, adapt(input, first, progress, cancel));
+    std::vector<Metric2> metrics(pre.mesh.xy.size());
+    LocateHint h;
+    for (std::size_t i = 0; i < metrics.size(); ++i) {
+      metrics[i] = input.metric->at(pre.mesh.xy[i], h);
+      if (options.hmin > 0 || options.hmax > 0)
+        metrics[i] = metrics[i].clipped(options.hmin, options.hmax);
+    }
+    AMESH_RETURN_IF_ERROR(apply_gradation(pre.mesh, metrics, options.gradation));
+    AMESH_ASSIGN_OR_RETURN(auto bg,
+                           BackgroundField::create(std::move(pre.mesh), std::move(metrics)));
+    field = std::shared_ptr<const MetricField>(std::move(bg));
+    clock.lap("gradation");
+  }
+  gen::Context ctx(*field, options, progress, cancel);
+  const Status st = generate(input, options, ctx, result, clock);
+  Vec2 at;
+  if (ctx.bad_metric(&at)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the metric field gave a tensor that is not finite and positive definite at "
+                  "(%.9g, %.9g)",
+                  at.x, at.y);
+    return invalid_argument(buf);
+  }
+  AMESH_RETURN_IF_ERROR(st);
   result.report.timings = result.timings;
   return result;
 }

@@ -826,6 +826,37 @@ TEST(Adapt, InvalidInput) {
   }
 }
 
+// A field that gives NaN in a corner, or an indefinite tensor on a half, is a caller's error:
+// INVALID_ARGUMENT naming a point where it happened (the NaN corner crashed the front's level
+// queue before: an index from NaN), with and without gradation, never a crash or a mesh.
+TEST(Adapt, MetricThatIsNotPositiveDefiniteIsAnError) {
+  const auto nan_corner = std::make_shared<test::FnField>([](Vec2 p) {
+    return p.x > 0.7 && p.y > 0.7 ? Metric2::from_sym(Sym2{std::nan(""), 0, std::nan("")})
+                                  : Metric2::isotropic(0.05);
+  });
+  const auto indefinite = std::make_shared<test::FnField>([](Vec2 p) {
+    return p.x > 0.5 ? Metric2::from_sym(Sym2{100, 0, -100}) : Metric2::isotropic(0.05);
+  });
+  const auto infinite = std::make_shared<test::FnField>([](Vec2 p) {
+    return p.y < 0.3 ? Metric2::from_sym(Sym2{INFINITY, 0, 400}) : Metric2::isotropic(0.05);
+  });
+  for (const auto& [name, field] :
+       {std::pair<const char*, std::shared_ptr<const MetricField>>{"nan corner", nan_corner},
+        {"indefinite half", indefinite},
+        {"infinite band", infinite}}) {
+    for (const double g : {0.0, 1.5}) {
+      SCOPED_TRACE(std::string(name) + " gradation " + std::to_string(g));
+      AdaptOptions opt;
+      opt.gradation = g;
+      auto r = adapt({Domain::unit_square(), field}, opt);
+      ASSERT_FALSE(r.has_value());
+      EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().to_string();
+      EXPECT_NE(r.status().to_string().find("positive definite at ("), std::string::npos)
+          << r.status().to_string();
+    }
+  }
+}
+
 TEST(Adapt, ProgressReportsIncreasingVertexCounts) {
   struct Call {
     std::string stage;
