@@ -169,7 +169,7 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
     if (result.report.edge_length.max > 2.0) {
       ctx.progress("report", 0.5, tri.num_vertices());
       for (int pass = 0; pass < 2 && result.report.edge_length.max > 2.0; ++pass) {
-        if (gen::repair_long_edges(tri, ctx, stats, nullptr, 4, true,
+        if (gen::repair_long_edges(tri, ctx, stats, nullptr, 4,
                                    &result.report.edge_length.longer_than_2) == 0)
           break;
         stats.flips += gen::flip_long_edges(tri, ctx, 4);

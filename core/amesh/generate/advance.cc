@@ -922,9 +922,8 @@ int flip_long_edges(Tri& tri, Context& ctx, int max_sweeps, EdgeLengthMemo* memo
 namespace amesh::gen {
 
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
-                      int max_rounds, bool exhaustive,
-                      const std::vector<std::array<Index, 2>>* seeds) {
-  if (seeds) exhaustive = true;
+                      int max_rounds, const std::vector<std::array<Index, 2>>* seeds) {
+  const bool exhaustive = seeds != nullptr;
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -978,7 +977,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
           continue;
         // Measured as the report measures (8-point quadrature of the field): the edges the
         // vertex metrics call long, and those near unit that no earlier pass has measured
-        // (every edge when exhaustive: a fine zone can lie between the screens' points).
+        // (every edge from seeds: a fine zone can lie between the screens' points).
         LocateHint h = tri.hint[a];
         if (exhaustive) {
           const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);

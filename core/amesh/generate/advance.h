@@ -161,13 +161,12 @@ class EdgeLengthMemo {
 // Last pass for the edges the report would call long (8-point quadrature of the field above
 // ~1.9): splits each at its field midpoint (or a third from either end), with a looser closeness
 // limit than the fill's, in up to max_rounds rounds. Measures the edges whose vertex metrics say
-// longer than 1.2, and those above 0.8 not in `measured` (when given); every edge when
-// `exhaustive` (as the quality report measures them all). Returns the vertices added.
-// With `seeds` (edges as vertex pairs), the first round looks only at those edges (measured
-// as when exhaustive) instead of scanning the mesh.
+// longer than 1.2, and those above 0.8 not in `measured` (when given). Returns the vertices
+// added. With `seeds` (edges as vertex pairs, the quality report's long ones), the first round
+// looks only at their triangles and those triangles' neighbours, and every edge looked at is
+// measured at 8 points (a fine zone can lie between the screens' points).
 int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet* measured,
-                      int max_rounds, bool exhaustive = false,
-                      const std::vector<std::array<Index, 2>>* seeds = nullptr);
+                      int max_rounds, const std::vector<std::array<Index, 2>>* seeds = nullptr);
 
 // Triangles flat to rounding (as a reader computes the area from the coordinates, in the stored
 // vertex order: zero, negative, or below 1e-10 of the longest edge squared, though positive to

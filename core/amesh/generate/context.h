@@ -88,7 +88,9 @@ class Context {
     Metric2 m = field_.at(p, hint);
     if (options_.hmin > 0 || options_.hmax > 0) m = m.clipped(options_.hmin, options_.hmax);
     // Positive diagonal and a positive finite determinant (NaN fails every comparison; an
-    // infinite entry makes the determinant infinite or NaN).
+    // infinite entry makes the determinant infinite or NaN). Metric2::is_spd() is the same test
+    // out of line, with the compensated determinant (an fma call per evaluation on a build
+    // without FMA): +3% of adapt()'s instructions on chi, against +1.1% here.
     const double det = m.m11() * m.m22() - m.m12() * m.m12();
     const bool spd =
         m.m11() > 0 && m.m22() > 0 && det > 0 && det <= std::numeric_limits<double>::max();
