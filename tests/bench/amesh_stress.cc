@@ -25,7 +25,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <numbers>
@@ -36,6 +35,7 @@
 #include <CLI/CLI.hpp>
 
 #include "amesh/generate/adapt.h"
+#include "amesh/io/io.h"
 #include "amesh/metric/analytic_field.h"
 #include "amesh/metric/background_field.h"
 #include "amesh/metric/metric_field.h"
@@ -235,21 +235,6 @@ int strictly_convex_violations(const Mesh& m) {
   return bad;
 }
 
-void write_mesh(const std::filesystem::path& path, const Mesh& m) {
-  std::ofstream os(path);
-  os.precision(17);
-  os << "MeshVersionFormatted 2\nDimension 2\nVertices\n" << m.xy.size() << "\n";
-  for (const Vec2& p : m.xy) os << p.x << " " << p.y << " 0\n";
-  os << "Triangles\n" << m.tri.size() << "\n";
-  for (const auto& t : m.tri) os << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << " 0\n";
-  if (!m.quad.empty()) {
-    os << "Quadrilaterals\n" << m.quad.size() << "\n";
-    for (const auto& q : m.quad)
-      os << q[0] + 1 << " " << q[1] + 1 << " " << q[2] + 1 << " " << q[3] + 1 << " 0\n";
-  }
-  os << "End\n";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -321,8 +306,12 @@ int main(int argc, char** argv) {
         q.alignment.pct_within_10deg);
     if (quads) std::printf(" quads %zu non-convex %d", r->mesh.quad.size(), nonconvex);
     std::printf(" %.3f s%s\n", s, bad ? "  <<<" : "");
-    if (bad && !out.empty())
-      write_mesh(std::filesystem::path(out) / ("seed" + std::to_string(seed) + ".mesh"), r->mesh);
+    if (bad && !out.empty()) {
+      const std::string path =
+          (std::filesystem::path(out) / ("seed" + std::to_string(seed) + ".mesh")).string();
+      if (Status w = io::write_mesh(r->mesh, path); !w.ok())
+        std::printf("  not written: %s\n", w.to_string().c_str());
+    }
   }
   std::printf(
       "\n%d runs, %d failed, %d invalid, %d flagged (invalid, an edge above 2, or a non-convex "

@@ -103,9 +103,9 @@ std::vector<Vec2> subdivide(const std::vector<Vec2>& p, double h) {
   return out;
 }
 
-TEST(Initial, CombWithThirtyTeeth) {
-  // Base [0,30] x [0,1], teeth [i, i+0.5] x [1, 10]: long thin slots the Delaunay
-  // triangulation of the vertices cuts straight across.
+// Base [0,30] x [0,1], teeth [i, i+0.5] x [1, 10]: long thin slots the Delaunay
+// triangulation of the vertices cuts straight across.
+std::vector<Vec2> comb_with_thirty_teeth() {
   std::vector<Vec2> p{{0, 0}, {30, 0}, {30, 1}};
   for (int i = 29; i >= 0; --i) {
     p.push_back({i + 0.5, 1});
@@ -113,6 +113,11 @@ TEST(Initial, CombWithThirtyTeeth) {
     p.push_back({static_cast<double>(i), 10});
     p.push_back({static_cast<double>(i), 1});
   }
+  return p;
+}
+
+TEST(Initial, CombWithThirtyTeeth) {
+  const std::vector<Vec2> p = comb_with_thirty_teeth();
   check_initial({p}, "comb vertices only");
   check_initial({subdivide(p, 0.7)}, "comb subdivided");  // many collinear boundary points
 }
@@ -195,14 +200,7 @@ TEST(Initial, ManyBoundaryPointsInARandomisedOrder) {
   // same checks, on a square with 6000 points per side and on the comb with 20k points
   // (slots the Delaunay triangulation cuts across).
   check_initial({subdivide({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 1.0 / 6000)}, "square 24k");
-  std::vector<Vec2> comb{{0, 0}, {30, 0}, {30, 1}};
-  for (int i = 29; i >= 0; --i) {
-    comb.push_back({i + 0.5, 1});
-    comb.push_back({i + 0.5, 10});
-    comb.push_back({static_cast<double>(i), 10});
-    comb.push_back({static_cast<double>(i), 1});
-  }
-  check_initial({subdivide(comb, 0.03)}, "comb 20k");
+  check_initial({subdivide(comb_with_thirty_teeth(), 0.03)}, "comb 20k");
 }
 
 TEST(Initial, RejectsDuplicateAndThroughPoints) {
