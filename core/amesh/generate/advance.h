@@ -56,15 +56,21 @@ inline std::uint64_t edge_key(Index a, Index b) {
 
 // A set of 64-bit keys (edge keys) with open addressing: no allocation per key, unlike
 // std::unordered_set, whose nodes made the front bookkeeping slower per vertex as meshes grew.
+// The slot of an edge key (a, b) starts at 8 a plus 0-7 from b: vertices are numbered as the
+// front inserts them, so the keys of one generation's neighbourhood share a few cache lines,
+// where a full mix of the key sent each lookup to a random line of a table of tens of MB (chi
+// with eps/64, 303k vertices: about a tenth of the run's time). Probing by growing steps
+// (1, 2, 3, ...: every slot of a power-of-two table) keeps a vertex with hundreds of edges from
+// growing one long run over its neighbours' slots. At most 3/4 of the slots are used.
 class KeySet {
  public:
   // True when `key` was not in the set (it is now).
   bool insert(std::uint64_t key) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
+    if (4 * (size_ + 1) > 3 * slots_.size()) grow();
     std::size_t i = slot(key);
-    while (slots_[i] != kEmpty) {
+    for (std::size_t step = 1; slots_[i] != kEmpty; ++step) {
       if (slots_[i] == key) return false;
-      i = (i + 1) & (slots_.size() - 1);
+      i = (i + step) & (slots_.size() - 1);
     }
     slots_[i] = key;
     ++size_;
@@ -72,25 +78,28 @@ class KeySet {
   }
   bool contains(std::uint64_t key) const {
     if (slots_.empty()) return false;
-    for (std::size_t i = slot(key); slots_[i] != kEmpty; i = (i + 1) & (slots_.size() - 1))
+    std::size_t i = slot(key);
+    for (std::size_t step = 1; slots_[i] != kEmpty; ++step) {
       if (slots_[i] == key) return true;
+      i = (i + step) & (slots_.size() - 1);
+    }
     return false;
   }
   std::size_t size() const { return size_; }
-  // Room for n keys in all without growing (at most half the slots used, as insert keeps).
+  // Room for n keys in all without growing (at most 3/4 of the slots used, as insert keeps).
   void reserve(std::size_t n) {
     std::size_t want = 1024;
-    while (want < 2 * n) want *= 2;
+    while (3 * want < 4 * n) want *= 2;
     if (want > slots_.size()) rehash(want);
   }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
   std::size_t slot(std::uint64_t key) const {
-    key ^= key >> 33;  // a 64-bit mix (murmur3's finaliser)
-    key *= 0xff51afd7ed558ccdULL;
-    key ^= key >> 33;
-    return static_cast<std::size_t>(key) & (slots_.size() - 1);
+    // Keys with hashed high halves (the fill's triangle keys) spread by those bits.
+    const std::uint64_t hi = key >> 32;
+    const std::uint64_t lo = (key & 0xffffffffULL) * 0x9E3779B97F4A7C15ULL;
+    return static_cast<std::size_t>((hi << 3) + (lo >> 61)) & (slots_.size() - 1);
   }
   void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
   void rehash(std::size_t slots) {
