@@ -6,6 +6,7 @@
 
 #include "amesh/generate/advance.h"
 #include "amesh/generate/boundary.h"
+#include "amesh/generate/complexity.h"
 #include "amesh/generate/context.h"
 #include "amesh/generate/initial.h"
 #include "amesh/generate/quads.h"
@@ -100,6 +101,27 @@ void warn_long_edges(AdaptResult& result, const MetricField& field) {
   result.warnings.emplace_back(buf);
 }
 
+// A metric that asks for far more than max_vertices is refused before the front starts, which
+// would take long to get there (a uniform size of 1e-4 on the unit square, max_vertices 1M:
+// 37 s; its first generation is the whole boundary, inserted into triangles that span the
+// domain). The estimate (metric_complexity) is refused only when two independent ones both
+// exceed twice max_vertices and agree within a factor 2: sampling a fine zone thinner than the
+// samples' spacing over- or underestimates it at random, and the two then disagree. A cheap
+// first estimate skips the second for any metric well below the limit.
+Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx) {
+  const double limit = 2.0 * static_cast<double>(ctx.options().max_vertices);
+  const double c1 = gen::metric_complexity(tri, ctx, 256, 0);
+  if (!(c1 > limit / 8)) return {};  // (NaN from a bad tensor: metric() reports it)
+  const double c2 = gen::metric_complexity(tri, ctx, 2048, 1);
+  if (!(c1 > limit && c2 > limit && std::max(c1, c2) < 2.0 * std::min(c1, c2))) return {};
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "the metric asks for about %.3g vertices (its integral over the domain), more "
+                "than max_vertices = %lld: coarsen it (hmin) or raise max_vertices",
+                std::min(c1, c2), static_cast<long long>(ctx.options().max_vertices));
+  return resource_exhausted(buf);
+}
+
 // Everything after the metric field is settled: boundary to report, into `result`.
 Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Context& ctx,
                 AdaptResult& result, StageClock& clock) {
@@ -108,6 +130,7 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
   clock.lap("boundary");
   ctx.progress("triangulate", 0.0, static_cast<std::int64_t>(bp.xy.size()));
   AMESH_ASSIGN_OR_RETURN(gen::Tri tri, gen::initial_triangulation(bp, ctx));
+  AMESH_RETURN_IF_ERROR(refuse_far_too_fine(tri, ctx));
   clock.lap("triangulate");
 
   gen::AdvanceStats stats;

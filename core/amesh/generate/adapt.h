@@ -47,8 +47,10 @@ struct AdaptOptions {
   double gradation = 0.0;      // > 1: bound the metric's growth per unit length (mmg hgrad); 0 off
   double hmin = 0.0;           // > 0: clip metric sizes from below
   double hmax = 0.0;           // > 0: clip metric sizes from above
-  std::int64_t max_vertices = 50'000'000;  // RESOURCE_EXHAUSTED beyond this
-  double corner_angle_deg = 30.0;          // boundary turns sharper than this become corners
+  // RESOURCE_EXHAUSTED beyond this; at once, before meshing, when the metric's integral over
+  // the domain (about the vertex count of a unit mesh) is clearly above twice this.
+  std::int64_t max_vertices = 50'000'000;
+  double corner_angle_deg = 30.0;  // boundary turns sharper than this become corners
   // Fill AdaptResult::report. The report measures every edge as evaluate.py does (8-point
   // Gauss); edges it finds longer than 2 (across a zone finer than the generator's own
   // measures sample) are split then and the mesh reported again. Without the report that last

@@ -18,6 +18,9 @@
 
 #include <gtest/gtest.h>
 
+#include "amesh/generate/boundary.h"
+#include "amesh/generate/complexity.h"
+#include "amesh/generate/initial.h"
 #include "amesh/geometry/predicates.h"
 #include "amesh/metric/analytic_field.h"
 #include "amesh/metric/background_field.h"
@@ -787,6 +790,73 @@ TEST(Adapt, MaxVerticesGivesResourceExhausted) {
     ASSERT_FALSE(r.has_value()) << "cap " << cap;
     EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted) << r.status().to_string();
   }
+}
+
+// A metric far finer than max_vertices allows is refused from its integral before the front
+// starts (no "insert" progress), with the estimate in the message; one within twice the limit
+// is generated until the limit is reached, as before; and a thin intense stripe, which the
+// estimate's samples hit or miss at random, is never refused by it.
+TEST(Adapt, MetricFarFinerThanMaxVerticesIsRefusedBeforeTheFront) {
+  struct Run {
+    double h;
+    std::int64_t cap;
+    bool refused_early;
+  };
+  for (const Run& run : {Run{1e-4, 1'000'000, true}, Run{1e-3, 200'000, true},
+                         Run{0.02, 1'000, true}, Run{0.02, 2'000'000, false}}) {
+    SCOPED_TRACE("h " + std::to_string(run.h) + " cap " + std::to_string(run.cap));
+    AdaptOptions opt;
+    opt.max_vertices = run.cap;
+    bool inserting = false;
+    auto r = adapt({Domain::unit_square(), analytic("uniform", {{"h", run.h}})}, opt,
+                   [&](const Progress& p) { inserting = inserting || p.stage == "insert"; });
+    if (run.refused_early) {
+      ASSERT_FALSE(r.has_value());
+      EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted);
+      EXPECT_NE(r.status().message().find("asks for about"), std::string::npos)
+          << r.status().to_string();
+      EXPECT_FALSE(inserting);
+    } else {
+      ASSERT_TRUE(r.has_value()) << r.status().to_string();
+      EXPECT_TRUE(inserting);
+    }
+  }
+  // About 1.15 / h^2 = 2875 vertices for h = 0.02 (its integral: 2500): a cap of 2000 is within
+  // the factor 2, so the front runs and stops at the cap.
+  AdaptOptions opt;
+  opt.max_vertices = 2000;
+  auto r = adapt({Domain::unit_square(), analytic("uniform", {{"h", 0.02}})}, opt);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(r.status().message().find("reached max_vertices"), std::string::npos)
+      << r.status().to_string();
+  // A stripe of width 1e-3 asking for 1e-5 across it (its integral: 1000) on a 0.1 background
+  // (100), with a cap of 1500: one of the first estimate's 256 samples in it weighs 3900, above
+  // the limit 3000, while the second estimate's 2048 samples resolve it. At least one of these
+  // positions is hit by the first estimate; none is refused by it.
+  int hit = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double y0 = 0.0123 + 0.0243 * k;
+    SCOPED_TRACE("stripe at " + std::to_string(y0));
+    auto f = std::make_shared<test::FnField>([y0](Vec2 p) {
+      return std::abs(p.y - y0) < 5e-4 ? Metric2::from_sizes(0.1, 1e-5, 0.0)
+                                       : Metric2::isotropic(0.1);
+    });
+    AdaptOptions o;
+    o.max_vertices = 1500;
+    test::Ctx c(f, o);
+    auto bp = gen::discretize_boundary(Domain::unit_square(), c.ctx);
+    ASSERT_TRUE(bp.has_value());
+    auto tri = gen::initial_triangulation(*bp, c.ctx);
+    ASSERT_TRUE(tri.has_value());
+    if (gen::metric_complexity(*tri, c.ctx, 256, 0) > 3000) ++hit;
+    auto rs = adapt({Domain::unit_square(), f}, o);
+    if (!rs.has_value()) {
+      EXPECT_EQ(rs.status().message().find("asks for about"), std::string::npos)
+          << rs.status().to_string();
+    }
+  }
+  EXPECT_GE(hit, 1);
 }
 
 TEST(Adapt, InvalidInput) {
