@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "amesh/generate/advance.h"
 #include "amesh/generate/boundary.h"
@@ -123,8 +124,11 @@ Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx) {
 }
 
 // Everything after the metric field is settled: boundary to report, into `result`.
+// `report_ctx`: a context on the input metric, which the report measures; it is `ctx` unless
+// the generator follows a graded field (the input sampled at a first mesh's vertices, graded
+// and interpolated between them: coarser than the input where that mesh did not resolve it).
 Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Context& ctx,
-                AdaptResult& result, StageClock& clock) {
+                gen::Context& report_ctx, AdaptResult& result, StageClock& clock) {
   ctx.progress("boundary", 0.0, 0);
   AMESH_ASSIGN_OR_RETURN(gen::BoundaryPoints bp, gen::discretize_boundary(input.domain, ctx));
   clock.lap("boundary");
@@ -188,16 +192,21 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
     // finds longer than 2 crosses a fine zone that lies between the points of the cheaper
     // measures above (a shock narrower than the coarse size): those edges are split, the
     // edges around the new points measured that way too, and the mesh reported again (within
-    // the report's stage).
+    // the report's stage). The edges are measured and split in the metric the report measures:
+    // with a gradation, where the graded field (interpolated between the vertices of the mesh
+    // it was graded on) is coarser than the input metric, an edge long in the input metric is
+    // short in the field the generator followed (the solver loop of docs/solver.md: 1-2 edges
+    // of 2.0-2.4 in every mesh from 17k vertices on).
     if (result.report.edge_length.max > 2.0) {
       ctx.progress("report", 0.5, tri.num_vertices());
       for (int pass = 0; pass < 2 && result.report.edge_length.max > 2.0; ++pass) {
-        if (gen::repair_long_edges(tri, ctx, stats, nullptr, 4,
+        if (gen::repair_long_edges(tri, report_ctx, stats, nullptr, 4,
                                    &result.report.edge_length.longer_than_2) == 0)
           break;
-        stats.flips += gen::flip_long_edges(tri, ctx, 4);
+        stats.flips += gen::flip_long_edges(tri, report_ctx, 4);
         stats.flips += gen::flip_flat_triangles(tri, 4);
-        if (ctx.was_cancelled()) return cancelled("cancelled while repairing long edges");
+        if (report_ctx.was_cancelled() || report_ctx.bad_metric(nullptr))
+          return cancelled("cancelled while repairing long edges");
         make_mesh();
         result.report = compute_quality(result.mesh, *input.metric);
       }
@@ -249,9 +258,11 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
     clock.lap("gradation");
   }
   gen::Context ctx(*field, options, progress, cancel);
-  const Status st = generate(input, options, ctx, result, clock);
+  std::optional<gen::Context> input_ctx;
+  if (field != input.metric) input_ctx.emplace(*input.metric, options, progress, cancel);
+  const Status st = generate(input, options, ctx, input_ctx ? *input_ctx : ctx, result, clock);
   Vec2 at;
-  if (ctx.bad_metric(&at)) {
+  if (ctx.bad_metric(&at) || (input_ctx && input_ctx->bad_metric(&at))) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "the metric field gave a tensor that is not finite and positive definite at "

@@ -491,6 +491,43 @@ TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
 // angles are above 160 degrees), but none may be longer than 2. Observed: max 2.17 when the
 // report's repair kept the usual distance to the boundary (its split point, in the core next
 // to the reentrant side, was refused), 1.86 with half of it as a last try.
+// The same shocks with a gradation: the generator follows the graded field (the input sampled at
+// a first mesh's vertices and interpolated between them), which is coarser than the input across
+// a shock that mesh did not resolve; the report's repair measures and splits in the input metric,
+// the one the report measures. It measured in the graded field and found nothing to split: 12 of
+// the 48 meshes kept an edge above 2 (up to 3.9); now 1 (2.6).
+TEST(Adapt, ShocksNarrowerThanTheCoarseSizeWithAGradationKeepEdgesBelowTwo) {
+  int runs = 0, long_edges = 0;
+  for (double ang : {0.3, 0.7, 1.1, 1.9}) {
+    for (double w : {0.002, 0.003, 0.004}) {
+      for (double hn : {1e-3, 3e-3}) {
+        for (double off : {0.37, 0.52}) {
+          const Vec2 n{std::cos(ang), std::sin(ang)}, t{-n.y, n.x};
+          auto f = std::make_shared<test::FnField>([=](Vec2 p) {
+            const double d = dot(p - Vec2{0.5, off}, n) / w;
+            const double h = hn + (0.08 - hn) * (1 - std::exp(-d * d));
+            return Metric2::from_sym(Sym2{n.x * n.x / (h * h) + t.x * t.x / 0.0064,
+                                          n.x * n.y / (h * h) + t.x * t.y / 0.0064,
+                                          n.y * n.y / (h * h) + t.y * t.y / 0.0064});
+          });
+          AdaptOptions opt;
+          opt.gradation = 1.5;
+          auto r = adapt({Domain::unit_square(), f}, opt);
+          ASSERT_TRUE(r.has_value()) << r.status().to_string();
+          SCOPED_TRACE("angle " + std::to_string(ang) + " w " + std::to_string(w) + " hn " +
+                       std::to_string(hn) + " offset " + std::to_string(off));
+          EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
+          EXPECT_LE(r->report.edge_length.max, 2.7);
+          if (r->report.edge_length.max > 2.0) ++long_edges;
+          ++runs;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(runs, 48);
+  EXPECT_LE(long_edges, 1);
+}
+
 TEST(Adapt, CurvedShockTighterThanItsCurvatureAllowsKeepsEdgesBelowTwo) {
   BoundaryLoop l;
   l.points = {{0, 0}, {1, 0}, {1, 0.65}, {0.69, 0.65}, {0.69, 1}, {0, 1}};
