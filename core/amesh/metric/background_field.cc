@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "amesh/metric/sym2_spectral.h"
@@ -93,6 +94,44 @@ Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
 
 Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
   const Index nt = mesh_.num_triangles();
+  // Most queries fall strictly inside the hint's triangle (the previous query's, a step away
+  // along a walk) or the one across the edge of it they are beyond: those first, as the locator
+  // tries them and with its arithmetic (its strict test by the orientation filter, then the
+  // sub-areas over their sum), so the answer is the locator's to the bit, without its calls.
+  if (hint.triangle >= 0 && hint.triangle < nt) {
+    Index t = hint.triangle;
+    for (int step = 0; step < 2; ++step) {
+      const auto& v = mesh_.tri[t];
+      const Vec2 pa = mesh_.xy[v[0]] - p, pb = mesh_.xy[v[1]] - p, pc = mesh_.xy[v[2]] - p;
+      const double w[3] = {cross(pb, pc), cross(pc, pa), cross(pa, pb)};
+      const double sum[3] = {std::abs(pb.x * pc.y) + std::abs(pb.y * pc.x),
+                             std::abs(pc.x * pa.y) + std::abs(pc.y * pa.x),
+                             std::abs(pa.x * pb.y) + std::abs(pa.y * pb.x)};
+      constexpr double kEps = 0x1p-53;
+      constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
+      bool sure_inside = true;
+      int beyond = -1;  // the first edge p is surely beyond
+      for (int k = 0; k < 3; ++k) {
+        const bool sure = sum[k] > 1e-280 && sum[k] <= std::numeric_limits<double>::max() &&
+                          std::abs(w[k]) > kErrBoundA * sum[k];
+        if (sure && w[k] < 0) {
+          beyond = k;
+          break;
+        }
+        sure_inside = sure_inside && sure;
+      }
+      const double s = w[0] + w[1] + w[2];
+      if (beyond < 0 && sure_inside && s > 0.0 && std::isfinite(s)) {
+        hint.triangle = t;
+        const Sym2 l =
+            logs_[v[0]] * (w[0] / s) + logs_[v[1]] * (w[1] / s) + logs_[v[2]] * (w[2] / s);
+        return sym_exp(l);
+      }
+      if (beyond < 0 || step == 1) break;
+      t = mesh_.tri_nbr[t][beyond];
+      if (t == kNone) break;
+    }
+  }
   Index start = hint.triangle;
   if (start < 0 || start >= nt) start = kNone;
   const Location loc = locator_.locate(mesh_, p, start);

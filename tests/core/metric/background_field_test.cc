@@ -196,6 +196,39 @@ TEST(BackgroundField, HintWalksAndResultsDoNotDependOnIt) {
   EXPECT_EQ((*bg)->at({0.3, 0.3}, bogus), (*bg)->at({0.3, 0.3}));
 }
 
+// A query strictly inside its hint's triangle is answered without the locator, by the same
+// arithmetic: the same tensor to the bit as the locator's answer from no hint. Points on an edge
+// or at a vertex go to the locator, whose answer there depends on the triangle it settles in
+// (the two sides' interpolations agree to rounding), as before.
+TEST(BackgroundField, HintTriangleAnswerIsTheLocatorsToTheBit) {
+  auto bg = make_sampled_background("chi", {}, 40);
+  ASSERT_TRUE(bg);
+  const Mesh& m = (*bg)->mesh();
+  for (Index t = 0; t < m.num_triangles(); t += 7) {
+    const auto& v = m.tri[t];
+    const Vec2 a = m.xy[v[0]], b = m.xy[v[1]], c = m.xy[v[2]];
+    const Vec2 inside[] = {(a + b + c) * (1.0 / 3.0), a * 0.8 + b * 0.15 + c * 0.05,
+                           a * 0.999 + b * 0.0005 + c * 0.0005};
+    for (const Vec2 p : inside) {
+      LocateHint hint{t}, none;
+      const Metric2 fast = (*bg)->at(p, hint);
+      const Metric2 located = (*bg)->at(p, none);
+      EXPECT_EQ(hint.triangle, t);
+      EXPECT_EQ(none.triangle, t);
+      EXPECT_EQ(fast.m11(), located.m11()) << t;
+      EXPECT_EQ(fast.m12(), located.m12()) << t;
+      EXPECT_EQ(fast.m22(), located.m22()) << t;
+    }
+    for (const Vec2 p : {(a + b) * 0.5, a, a + (a - (b + c) * 0.5) * 0.1}) {
+      LocateHint hint{t}, none;
+      const Metric2 fast = (*bg)->at(p, hint);
+      const Metric2 located = (*bg)->at(p, none);
+      EXPECT_NEAR(fast.m11(), located.m11(), 1e-12 * located.m11()) << t;
+      EXPECT_NEAR(fast.m22(), located.m22(), 1e-12 * located.m22()) << t;
+    }
+  }
+}
+
 TEST(BackgroundField, ConcurrentQueriesWithSeparateHints) {
   auto bg = make_sampled_background("chi", {}, 100);
   ASSERT_TRUE(bg);
