@@ -95,12 +95,18 @@ Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
 Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
   const Index nt = mesh_.num_triangles();
   // Most queries fall strictly inside the hint's triangle (the previous query's, a step away
-  // along a walk) or the one across the edge of it they are beyond: those first, as the locator
-  // tries them and with its arithmetic (its strict test by the orientation filter, then the
-  // sub-areas over their sum), so the answer is the locator's to the bit, without its calls.
+  // along a walk) or a few triangles from it: a short walk first, each step across the first
+  // edge p is surely beyond, each triangle tested with the locator's arithmetic (its strict
+  // test by the orientation filter, then the sub-areas over their sum). A triangle that holds
+  // p strictly inside is the only one, so the answer is the locator's to the bit, without its
+  // calls (chi from the 200x200 grid: adapt() 314M -> 295M instructions with the hint and the
+  // triangle across, 280M with 4 steps, 275M with 16; 23% of the queries went past the first
+  // two). Points on an edge or a vertex, or outside, and walks that do not arrive, go to the
+  // locator.
   if (hint.triangle >= 0 && hint.triangle < nt) {
+    constexpr int kSteps = 16;
     Index t = hint.triangle;
-    for (int step = 0; step < 2; ++step) {
+    for (int step = 0; step < kSteps; ++step) {
       const auto& v = mesh_.tri[t];
       const Vec2 pa = mesh_.xy[v[0]] - p, pb = mesh_.xy[v[1]] - p, pc = mesh_.xy[v[2]] - p;
       const double w[3] = {cross(pb, pc), cross(pc, pa), cross(pa, pb)};
@@ -127,7 +133,7 @@ Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
             logs_[v[0]] * (w[0] / s) + logs_[v[1]] * (w[1] / s) + logs_[v[2]] * (w[2] / s);
         return sym_exp(l);
       }
-      if (beyond < 0 || step == 1) break;
+      if (beyond < 0 || step == kSteps - 1) break;
       t = mesh_.tri_nbr[t][beyond];
       if (t == kNone) break;
     }
