@@ -59,31 +59,25 @@ inline std::uint64_t edge_key(Index a, Index b) {
 // The slot of an edge key (a, b) starts at 8 a plus 0-7 from b: vertices are numbered as the
 // front inserts them, so the keys of one generation's neighbourhood share a few cache lines,
 // where a full mix of the key sent each lookup to a random line of a table of tens of MB (chi
-// with eps/64, 303k vertices: about a tenth of the run's time). Probing by growing steps
-// (1, 2, 3, ...: every slot of a power-of-two table) keeps a vertex with hundreds of edges from
-// growing one long run over its neighbours' slots. At most 3/4 of the slots are used.
+// with eps/64, 303k vertices: about a tenth of the run's time). A key's probe sequence is
+// kLocalProbes growing steps there (offsets 0, 1, 3, 6, ...: 36 slots), then growing steps from
+// a full mix of the key: the keys of a vertex with thousands of edges (a fan) would otherwise
+// all queue behind each other from the same 8 slots. A key is found at, or is absent before,
+// the first empty slot of its sequence (nothing is ever removed). At most 3/4 of the slots used.
 class KeySet {
  public:
   // True when `key` was not in the set (it is now).
   bool insert(std::uint64_t key) {
     if (4 * (size_ + 1) > 3 * slots_.size()) grow();
-    std::size_t i = slot(key);
-    for (std::size_t step = 1; slots_[i] != kEmpty; ++step) {
-      if (slots_[i] == key) return false;
-      i = (i + step) & (slots_.size() - 1);
-    }
+    const std::size_t i = find(key);
+    if (slots_[i] == key) return false;
     slots_[i] = key;
     ++size_;
     return true;
   }
   bool contains(std::uint64_t key) const {
     if (slots_.empty()) return false;
-    std::size_t i = slot(key);
-    for (std::size_t step = 1; slots_[i] != kEmpty; ++step) {
-      if (slots_[i] == key) return true;
-      i = (i + step) & (slots_.size() - 1);
-    }
-    return false;
+    return slots_[find(key)] == key;
   }
   std::size_t size() const { return size_; }
   // Room for n keys in all without growing (at most 3/4 of the slots used, as insert keeps).
@@ -95,11 +89,26 @@ class KeySet {
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  std::size_t slot(std::uint64_t key) const {
+  static constexpr int kLocalProbes = 8;
+  // The slot holding `key`, or the first empty one of its sequence (the table is never full).
+  std::size_t find(std::uint64_t key) const {
+    const std::size_t mask = slots_.size() - 1;
     // Keys with hashed high halves (the fill's triangle keys) spread by those bits.
     const std::uint64_t hi = key >> 32;
     const std::uint64_t lo = (key & 0xffffffffULL) * 0x9E3779B97F4A7C15ULL;
-    return static_cast<std::size_t>((hi << 3) + (lo >> 61)) & (slots_.size() - 1);
+    std::size_t i = static_cast<std::size_t>((hi << 3) + (lo >> 61)) & mask;
+    for (int step = 1; step <= kLocalProbes; ++step) {
+      if (slots_[i] == key || slots_[i] == kEmpty) return i;
+      i = (i + static_cast<std::size_t>(step)) & mask;
+    }
+    std::uint64_t m = key ^ (key >> 33);  // murmur3's finaliser
+    m *= 0xff51afd7ed558ccdULL;
+    m ^= m >> 33;
+    i = static_cast<std::size_t>(m) & mask;
+    for (std::size_t step = 1;; ++step) {
+      if (slots_[i] == key || slots_[i] == kEmpty) return i;
+      i = (i + step) & mask;
+    }
   }
   void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
   void rehash(std::size_t slots) {

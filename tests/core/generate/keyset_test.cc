@@ -49,9 +49,10 @@ TEST(KeySet, ReserveKeepsTheKeysAndNeverShrinks) {
   }
 }
 
-// Keys crowded onto a few slots: a hub vertex with thousands of edges (a fan), its neighbours'
-// edges beside it, and vertices 2^k apart whose first slots coincide in any table smaller than
-// 8 * 2^k. Every key is found, every repeat refused, none found that was not inserted.
+// Keys crowded onto a few slots: a hub vertex with 100k edges (a fan; their local probes hold
+// 8 slots' worth, the rest go on from a full mix of the key), its neighbours' edges beside it, and
+// vertices 2^k apart whose first slots coincide in any table smaller than 8 * 2^k. Every key is
+// found, every repeat refused, none found that was not inserted.
 TEST(KeySet, CrowdedSlotsOfAHubAndOfAliasedVerticesAreAllKept) {
   gen::KeySet ks;
   std::set<std::uint64_t> ref;
@@ -59,15 +60,15 @@ TEST(KeySet, CrowdedSlotsOfAHubAndOfAliasedVerticesAreAllKept) {
     const std::uint64_t k = gen::edge_key(a, b);
     EXPECT_EQ(ks.insert(k), ref.insert(k).second) << a << " " << b;
   };
-  for (Index b = 1; b < 5000; ++b) add(100, b);  // the hub
+  for (Index b = 1; b < 100000; ++b) add(100, b);  // the hub: most keys past its local probes
   for (Index a = 90; a < 110; ++a)
     for (Index b = a + 1; b < a + 8; ++b) add(a, b);
   for (Index k = 0; k < 22; ++k)
     for (Index b = 0; b < 50; ++b) add(Index{1} << k, b);
-  for (Index b = 1; b < 5000; b += 7) add(100, b);  // repeats
+  for (Index b = 1; b < 100000; b += 7) add(100, b);  // repeats
   EXPECT_EQ(ks.size(), ref.size());
   for (std::uint64_t k : ref) EXPECT_TRUE(ks.contains(k));
-  for (Index b = 5000; b < 6000; ++b) EXPECT_FALSE(ks.contains(gen::edge_key(100, b)));
+  for (Index b = 100000; b < 101000; ++b) EXPECT_FALSE(ks.contains(gen::edge_key(100, b)));
   for (Index b = 50; b < 60; ++b) EXPECT_FALSE(ks.contains(gen::edge_key(Index{1} << 21, b)));
 }
 
