@@ -14,6 +14,7 @@
 #include "amesh/geometry/predicates.h"
 #include "amesh/mesh/locator.h"
 #include "amesh/mesh/mesh.h"
+#include "amesh/mesh/strict_filter.h"
 
 namespace amesh {
 namespace {
@@ -167,29 +168,16 @@ bool strictly_inside(const Mesh& m, Index t, Vec2 p) {
 bool strict_locate(const Mesh& m, Index t, Vec2 p, Location* out, int* beyond = nullptr) {
   if (!tri_ok(m, t)) return false;
   const auto& v = m.tri[t];
-  const Vec2 a = m.xy[v[0]], b = m.xy[v[1]], c = m.xy[v[2]];
-  constexpr double kEps = 0x1p-53;
-  constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
-  const Vec2 pa = a - p, pb = b - p, pc = c - p;
-  double w[3] = {cross(pb, pc), cross(pc, pa), cross(pa, pb)};
-  const double sum[3] = {std::abs(pb.x * pc.y) + std::abs(pb.y * pc.x),
-                         std::abs(pc.x * pa.y) + std::abs(pc.y * pa.x),
-                         std::abs(pa.x * pb.y) + std::abs(pa.y * pb.x)};
-  bool sure = true;
-  for (int k = 0; k < 3; ++k) {
-    if (!(sum[k] > 1e-280 && sum[k] <= std::numeric_limits<double>::max()) ||
-        !(std::abs(w[k]) > kErrBoundA * sum[k])) {
-      sure = false;
-    } else if (w[k] < 0) {
-      if (beyond != nullptr) *beyond = k;
-      return false;
-    }
+  StrictFilter f = strict_filter(m.xy[v[0]], m.xy[v[1]], m.xy[v[2]], p);
+  if (f.beyond >= 0) {
+    if (beyond != nullptr) *beyond = f.beyond;
+    return false;
   }
-  if (!sure) {
+  if (!f.sure) {
     if (!strictly_inside(m, t, p)) return false;
-    for (double& x : w) x = std::max(0.0, x);
+    for (double& x : f.w) x = std::max(0.0, x);
   }
-  *out = location_from_weights(t, p, w);
+  *out = location_from_weights(t, p, f.w);
   return true;
 }
 

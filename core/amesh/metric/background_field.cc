@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
+#include "amesh/mesh/strict_filter.h"
 #include "amesh/metric/sym2_spectral.h"
 
 namespace amesh {
@@ -96,45 +96,29 @@ Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
   const Index nt = mesh_.num_triangles();
   // Most queries fall strictly inside the hint's triangle (the previous query's, a step away
   // along a walk) or a few triangles from it: a short walk first, each step across the first
-  // edge p is surely beyond, each triangle tested with the locator's arithmetic (its strict
-  // test by the orientation filter, then the sub-areas over their sum). A triangle that holds
-  // p strictly inside is the only one, so the answer is the locator's to the bit, without its
-  // calls (chi from the 200x200 grid: adapt() 314M -> 295M instructions with the hint and the
-  // triangle across, 280M with 4 steps, 275M with 16; 23% of the queries went past the first
-  // two). Points on an edge or a vertex, or outside, and walks that do not arrive, go to the
-  // locator.
+  // edge p is surely beyond, each triangle tested inline by the locator's own filter
+  // (strict_filter.h), then the sub-areas over their sum as it interpolates. A triangle that
+  // holds p strictly inside is the only one, so the answer is the locator's to the bit, without
+  // its calls (chi from the 200x200 grid: adapt() 314M -> 295M instructions with the hint and
+  // the triangle across, 280M with 4 steps, 273M with 16; 23% of the queries went past the
+  // first two). The same walk inside Locator::locate, each step a call, gave 318M: the cell
+  // lists find those points in about one test. Points on an edge or a vertex, or outside, and
+  // walks that do not arrive, go to the locator.
   if (hint.triangle >= 0 && hint.triangle < nt) {
     constexpr int kSteps = 16;
     Index t = hint.triangle;
     for (int step = 0; step < kSteps; ++step) {
       const auto& v = mesh_.tri[t];
-      const Vec2 pa = mesh_.xy[v[0]] - p, pb = mesh_.xy[v[1]] - p, pc = mesh_.xy[v[2]] - p;
-      const double w[3] = {cross(pb, pc), cross(pc, pa), cross(pa, pb)};
-      const double sum[3] = {std::abs(pb.x * pc.y) + std::abs(pb.y * pc.x),
-                             std::abs(pc.x * pa.y) + std::abs(pc.y * pa.x),
-                             std::abs(pa.x * pb.y) + std::abs(pa.y * pb.x)};
-      constexpr double kEps = 0x1p-53;
-      constexpr double kErrBoundA = (3.0 + 16.0 * kEps) * kEps;
-      bool sure_inside = true;
-      int beyond = -1;  // the first edge p is surely beyond
-      for (int k = 0; k < 3; ++k) {
-        const bool sure = sum[k] > 1e-280 && sum[k] <= std::numeric_limits<double>::max() &&
-                          std::abs(w[k]) > kErrBoundA * sum[k];
-        if (sure && w[k] < 0) {
-          beyond = k;
-          break;
-        }
-        sure_inside = sure_inside && sure;
+      const StrictFilter f = strict_filter(mesh_.xy[v[0]], mesh_.xy[v[1]], mesh_.xy[v[2]], p);
+      if (f.beyond < 0) {
+        const double s = f.w[0] + f.w[1] + f.w[2];
+        if (!f.sure || !(s > 0.0) || !std::isfinite(s)) break;
+        hint.triangle = t;  // the locator's barycentrics: sub-areas over their sum
+        return sym_exp(logs_[v[0]] * (f.w[0] / s) + logs_[v[1]] * (f.w[1] / s) +
+                       logs_[v[2]] * (f.w[2] / s));
       }
-      const double s = w[0] + w[1] + w[2];
-      if (beyond < 0 && sure_inside && s > 0.0 && std::isfinite(s)) {
-        hint.triangle = t;
-        const Sym2 l =
-            logs_[v[0]] * (w[0] / s) + logs_[v[1]] * (w[1] / s) + logs_[v[2]] * (w[2] / s);
-        return sym_exp(l);
-      }
-      if (beyond < 0 || step == kSteps - 1) break;
-      t = mesh_.tri_nbr[t][beyond];
+      if (step == kSteps - 1) break;
+      t = mesh_.tri_nbr[t][f.beyond];
       if (t == kNone) break;
     }
   }

@@ -450,14 +450,10 @@ TEST(Adapt, CurvedShockNearAHoleKeepsEdgesBelowTwo) {
   }
 }
 
-// Straight shocks narrower than the coarse size (Gaussian core of half-width w = 2-4e-3 with a
-// normal size of 1-3e-3, 0.08 elsewhere), across the square at four angles: the placement's walks
-// and the fill's 4-point measures sample them every ~5e-3 and miss some, while the report (as
-// evaluate.py) measures each edge at 8 points. Observed over these 48 runs before the report's
-// recheck and the boundary's 8-point check of its chords: 31 with an edge above 2 (up to 10.8; a
-// boundary chord 3.19); after: none (max 1.98).
-TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
-  int runs = 0;
+// The 48 thin straight shocks of the two tests below: a Gaussian dip of the normal size to hn,
+// of half-width w, across the unit square at angle `ang` through (0.5, off); size 0.08 along.
+template <typename F>
+void for_each_thin_shock(const F& run) {
   for (double ang : {0.3, 0.7, 1.1, 1.9}) {
     for (double w : {0.002, 0.003, 0.004}) {
       for (double hn : {1e-3, 3e-3}) {
@@ -470,18 +466,31 @@ TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
                                           n.x * n.y / (h * h) + t.x * t.y / 0.0064,
                                           n.y * n.y / (h * h) + t.y * t.y / 0.0064});
           });
-          auto r = adapt({Domain::unit_square(), f}, AdaptOptions{});
-          ASSERT_TRUE(r.has_value()) << r.status().to_string();
           SCOPED_TRACE("angle " + std::to_string(ang) + " w " + std::to_string(w) + " hn " +
                        std::to_string(hn) + " offset " + std::to_string(off));
-          EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
-          EXPECT_LE(r->report.edge_length.max, 2.0);
-          EXPECT_TRUE(r->warnings.empty()) << r->warnings.front();
-          ++runs;
+          run(f);
         }
       }
     }
   }
+}
+
+// Straight shocks narrower than the coarse size (Gaussian core of half-width w = 2-4e-3 with a
+// normal size of 1-3e-3, 0.08 elsewhere), across the square at four angles: the placement's walks
+// and the fill's 4-point measures sample them every ~5e-3 and miss some, while the report (as
+// evaluate.py) measures each edge at 8 points. Observed over these 48 runs before the report's
+// recheck and the boundary's 8-point check of its chords: 31 with an edge above 2 (up to 10.8; a
+// boundary chord 3.19); after: none (max 1.98).
+TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
+  int runs = 0;
+  for_each_thin_shock([&](const std::shared_ptr<test::FnField>& f) {
+    auto r = adapt({Domain::unit_square(), f}, AdaptOptions{});
+    ASSERT_TRUE(r.has_value()) << r.status().to_string();
+    EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
+    EXPECT_LE(r->report.edge_length.max, 2.0);
+    EXPECT_TRUE(r->warnings.empty()) << r->warnings.front();
+    ++runs;
+  });
   EXPECT_EQ(runs, 48);
 }
 
@@ -498,32 +507,16 @@ TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
 // the 48 meshes kept an edge above 2 (up to 3.9); now 1 (2.6).
 TEST(Adapt, ShocksNarrowerThanTheCoarseSizeWithAGradationKeepEdgesBelowTwo) {
   int runs = 0, long_edges = 0;
-  for (double ang : {0.3, 0.7, 1.1, 1.9}) {
-    for (double w : {0.002, 0.003, 0.004}) {
-      for (double hn : {1e-3, 3e-3}) {
-        for (double off : {0.37, 0.52}) {
-          const Vec2 n{std::cos(ang), std::sin(ang)}, t{-n.y, n.x};
-          auto f = std::make_shared<test::FnField>([=](Vec2 p) {
-            const double d = dot(p - Vec2{0.5, off}, n) / w;
-            const double h = hn + (0.08 - hn) * (1 - std::exp(-d * d));
-            return Metric2::from_sym(Sym2{n.x * n.x / (h * h) + t.x * t.x / 0.0064,
-                                          n.x * n.y / (h * h) + t.x * t.y / 0.0064,
-                                          n.y * n.y / (h * h) + t.y * t.y / 0.0064});
-          });
-          AdaptOptions opt;
-          opt.gradation = 1.5;
-          auto r = adapt({Domain::unit_square(), f}, opt);
-          ASSERT_TRUE(r.has_value()) << r.status().to_string();
-          SCOPED_TRACE("angle " + std::to_string(ang) + " w " + std::to_string(w) + " hn " +
-                       std::to_string(hn) + " offset " + std::to_string(off));
-          EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
-          EXPECT_LE(r->report.edge_length.max, 2.7);
-          if (r->report.edge_length.max > 2.0) ++long_edges;
-          ++runs;
-        }
-      }
-    }
-  }
+  for_each_thin_shock([&](const std::shared_ptr<test::FnField>& f) {
+    AdaptOptions opt;
+    opt.gradation = 1.5;
+    auto r = adapt({Domain::unit_square(), f}, opt);
+    ASSERT_TRUE(r.has_value()) << r.status().to_string();
+    EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
+    EXPECT_LE(r->report.edge_length.max, 2.7);
+    if (r->report.edge_length.max > 2.0) ++long_edges;
+    ++runs;
+  });
   EXPECT_EQ(runs, 48);
   EXPECT_LE(long_edges, 1);
 }
