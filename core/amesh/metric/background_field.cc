@@ -25,6 +25,38 @@ std::array<double, 3> clamped_bary(Vec2 a, Vec2 b, Vec2 c, Vec2 p) {
   return w;
 }
 
+// Most queries fall strictly inside the hint's triangle (the previous query's, a step away along
+// a walk) or a few triangles from it: a short walk first, each step across the first edge p is
+// surely beyond, each triangle tested inline by the locator's own filter (strict_filter.h), the
+// barycentrics its sub-areas over their sum as the locator gives them. A triangle that holds p
+// strictly inside is the only one, so the answer is the locator's to the bit, without its calls
+// (chi from the 200x200 grid: adapt() 314M -> 295M instructions with the hint and the triangle
+// across, 280M with 4 steps, 273M with 16; 23% of the queries went past the first two). The same
+// walk inside Locator::locate, each step a call, gave 318M: the cell lists find those points in
+// about one test. False for points on an edge or a vertex, or outside, and walks that do not
+// arrive: the locator answers those.
+bool walk_from_hint(const Mesh& mesh, Vec2 p, Index hint, Index* t_out,
+                    std::array<double, 3>* bary) {
+  constexpr int kSteps = 16;
+  if (hint < 0 || hint >= mesh.num_triangles()) return false;
+  Index t = hint;
+  for (int step = 0; step < kSteps; ++step) {
+    const auto& v = mesh.tri[t];
+    const StrictFilter f = strict_filter(mesh.xy[v[0]], mesh.xy[v[1]], mesh.xy[v[2]], p);
+    if (f.beyond < 0) {
+      const double s = f.w[0] + f.w[1] + f.w[2];
+      if (!f.sure || !(s > 0.0) || !std::isfinite(s)) return false;
+      *t_out = t;
+      *bary = {f.w[0] / s, f.w[1] / s, f.w[2] / s};
+      return true;
+    }
+    if (step == kSteps - 1) return false;
+    t = mesh.tri_nbr[t][f.beyond];
+    if (t == kNone) return false;
+  }
+  return false;
+}
+
 }  // namespace
 
 Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
@@ -94,45 +126,21 @@ Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
 
 Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
   const Index nt = mesh_.num_triangles();
-  // Most queries fall strictly inside the hint's triangle (the previous query's, a step away
-  // along a walk) or a few triangles from it: a short walk first, each step across the first
-  // edge p is surely beyond, each triangle tested inline by the locator's own filter
-  // (strict_filter.h), then the sub-areas over their sum as it interpolates. A triangle that
-  // holds p strictly inside is the only one, so the answer is the locator's to the bit, without
-  // its calls (chi from the 200x200 grid: adapt() 314M -> 295M instructions with the hint and
-  // the triangle across, 280M with 4 steps, 273M with 16; 23% of the queries went past the
-  // first two). The same walk inside Locator::locate, each step a call, gave 318M: the cell
-  // lists find those points in about one test. Points on an edge or a vertex, or outside, and
-  // walks that do not arrive, go to the locator.
-  if (hint.triangle >= 0 && hint.triangle < nt) {
-    constexpr int kSteps = 16;
-    Index t = hint.triangle;
-    for (int step = 0; step < kSteps; ++step) {
+  Index t = kNone;
+  std::array<double, 3> w{};
+  if (!walk_from_hint(mesh_, p, hint.triangle, &t, &w)) {
+    Index start = hint.triangle;
+    if (start < 0 || start >= nt) start = kNone;
+    const Location loc = locator_.locate(mesh_, p, start);
+    t = loc.triangle;
+    w = loc.bary;
+    if (t < 0 || t >= nt) {
+      t = loc.nearest_triangle;
+      if (t < 0 || t >= nt) t = start >= 0 ? start : 0;  // locate() promises an answer; be safe
       const auto& v = mesh_.tri[t];
-      const StrictFilter f = strict_filter(mesh_.xy[v[0]], mesh_.xy[v[1]], mesh_.xy[v[2]], p);
-      if (f.beyond < 0) {
-        const double s = f.w[0] + f.w[1] + f.w[2];
-        if (!f.sure || !(s > 0.0) || !std::isfinite(s)) break;
-        hint.triangle = t;  // the locator's barycentrics: sub-areas over their sum
-        return sym_exp(logs_[v[0]] * (f.w[0] / s) + logs_[v[1]] * (f.w[1] / s) +
-                       logs_[v[2]] * (f.w[2] / s));
-      }
-      if (step == kSteps - 1) break;
-      t = mesh_.tri_nbr[t][f.beyond];
-      if (t == kNone) break;
+      w = clamped_bary(mesh_.xy[v[0]], mesh_.xy[v[1]], mesh_.xy[v[2]],
+                       is_finite(loc.nearest_point) ? loc.nearest_point : mesh_.xy[v[0]]);
     }
-  }
-  Index start = hint.triangle;
-  if (start < 0 || start >= nt) start = kNone;
-  const Location loc = locator_.locate(mesh_, p, start);
-  Index t = loc.triangle;
-  std::array<double, 3> w = loc.bary;
-  if (t < 0 || t >= nt) {
-    t = loc.nearest_triangle;
-    if (t < 0 || t >= nt) t = start >= 0 ? start : 0;  // locate() promises an answer; be safe
-    const auto& v = mesh_.tri[t];
-    w = clamped_bary(mesh_.xy[v[0]], mesh_.xy[v[1]], mesh_.xy[v[2]],
-                     is_finite(loc.nearest_point) ? loc.nearest_point : mesh_.xy[v[0]]);
   }
   hint.triangle = t;
   const auto& v = mesh_.tri[t];
