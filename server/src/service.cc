@@ -436,8 +436,8 @@ void MeshAdapterService::capabilities(v1::Capabilities* caps) const {
   caps->set_workers(static_cast<std::uint32_t>(workers_));
   caps->set_queue(static_cast<std::uint32_t>(queue_));
   caps->set_auth_required(!opt_.auth_token.empty());
-  for (const char* s : {"queued", "boundary", "triangulate", "insert", "fill", "reconnect",
-                        "smooth", "quads", "report"})
+  for (const char* s : {"queued", "boundary", "triangulate", "scaffold", "insert", "fill",
+                        "reconnect", "smooth", "quads", "report"})
     caps->add_output_stages(s);
 }
 

@@ -109,9 +109,10 @@ void warn_long_edges(AdaptResult& result, const MetricField& field) {
 // exceed twice max_vertices and agree within a factor 2: sampling a fine zone thinner than the
 // samples' spacing over- or underestimates it at random, and the two then disagree. A cheap
 // first estimate skips the second for any metric well below the limit.
-Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx) {
+Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx, double* estimate) {
   const double limit = 2.0 * static_cast<double>(ctx.options().max_vertices);
   const double c1 = gen::metric_complexity(tri, ctx, 256, 0);
+  *estimate = c1;
   if (!(c1 > limit / 8)) return {};  // (NaN from a bad tensor: metric() reports it)
   const double c2 = gen::metric_complexity(tri, ctx, 2048, 1);
   if (!(c1 > limit && c2 > limit && std::max(c1, c2) < 2.0 * std::min(c1, c2))) return {};
@@ -121,6 +122,57 @@ Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx) {
                 "than max_vertices = %lld: coarsen it (hmin) or raise max_vertices",
                 std::min(c1, c2), static_cast<long long>(ctx.options().max_vertices));
   return resource_exhausted(buf);
+}
+
+// The metric scaled by s (sizes times s^-1/2). (The coarse run scales hmin and hmax alike.)
+class ScaledField final : public MetricField {
+ public:
+  ScaledField(const MetricField& base, double s) : base_(base), s_(s) {}
+  Metric2 at(Vec2 p, LocateHint& hint) const override {
+    const Sym2 m = base_.at(p, hint).sym();
+    return Metric2::from_sym(m * s_);
+  }
+  std::string describe() const override { return "scaled: " + base_.describe(); }
+
+ private:
+  const MetricField& base_;
+  double s_;
+};
+
+// Meshes of more vertices than this (by the metric's integral) get a scaffold
+// (gen::insert_scaffold()): the interior vertices of a mesh of the metric with sizes
+// kScaffoldScale times larger, 1/64 of the vertices. Instructions of adapt() on chi with eps
+// divided (callgrind): at 5.4k vertices +2% with a scaffold (scale 8), at 20k -13%, at 78k
+// -21% (scale 4: -15%, 6: -19%, 10 and 12: -20%), at 303k -33% (scale 6).
+constexpr double kScaffoldFrom = 10000;
+constexpr double kScaffoldScale = 8;
+
+Status build_scaffold(const AdaptInput& input, const AdaptOptions& options, gen::Context& ctx,
+                      gen::Tri& tri, gen::AdvanceStats& stats) {
+  const ScaledField coarse_field(ctx.field(), 1.0 / (kScaffoldScale * kScaffoldScale));
+  AdaptInput coarse;
+  coarse.domain = input.domain;
+  coarse.metric = std::shared_ptr<const MetricField>(std::shared_ptr<void>(), &coarse_field);
+  AdaptOptions o = options;
+  o.gradation = 0.0;
+  o.compute_report = false;
+  o.quad_dominant = false;
+  o.smoothing = false;
+  o.hmin = options.hmin * kScaffoldScale;
+  o.hmax = options.hmax * kScaffoldScale;
+  const CancelFn cancel = [&ctx] { return ctx.cancelled(1); };
+  Expected<AdaptResult> r = adapt(coarse, o, nullptr, cancel);
+  if (!r.has_value()) {
+    if (ctx.was_cancelled()) return cancelled("cancelled while building the scaffold");
+    return {};  // no scaffold: the front works without, only slower
+  }
+  const Mesh& m = r->mesh;
+  std::vector<char> on_boundary(m.xy.size(), 0);
+  for (const auto& e : m.edge) on_boundary[e[0]] = on_boundary[e[1]] = 1;
+  std::vector<Vec2> points;
+  for (std::size_t i = 0; i < m.xy.size(); ++i)
+    if (!on_boundary[i]) points.push_back(m.xy[i]);
+  return gen::insert_scaffold(tri, ctx, stats, points);
 }
 
 // Everything after the metric field is settled: boundary to report, into `result`.
@@ -134,13 +186,21 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
   clock.lap("boundary");
   ctx.progress("triangulate", 0.0, static_cast<std::int64_t>(bp.xy.size()));
   AMESH_ASSIGN_OR_RETURN(gen::Tri tri, gen::initial_triangulation(bp, ctx));
-  AMESH_RETURN_IF_ERROR(refuse_far_too_fine(tri, ctx));
+  double complexity = 0;
+  AMESH_RETURN_IF_ERROR(refuse_far_too_fine(tri, ctx, &complexity));
   clock.lap("triangulate");
 
   gen::AdvanceStats stats;
+  if (complexity > kScaffoldFrom) {
+    ctx.progress("scaffold", 0.0, tri.num_vertices());
+    AMESH_RETURN_IF_ERROR(build_scaffold(input, options, ctx, tri, stats));
+    clock.lap("scaffold");
+  }
   // Edges measured along the field already (the placements' walks, the fill's quadratures).
   gen::KeySet measured;
   AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, nullptr, &measured));
+  // The scaffold's vertices keep their slots (isolated, flagged kVBox) until the mesh is made.
+  if (stats.scaffold_inserted > 0) gen::remove_scaffold(tri, ctx, stats);
   clock.lap("insert");
   // Where fronts met, or a fine zone lies inside coarse triangles, split the long edges and
   // advance again from the new points (a few rounds).
@@ -178,6 +238,7 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
     clock.lap("smooth");
   }
   if (ctx.cancelled(1)) return cancelled("cancelled");
+  if (stats.scaffold_inserted > 0) tri.compact();
   const auto make_mesh = [&] {
     result.mesh = to_mesh(tri);
     if (options.quad_dominant) gen::merge_quads(tri, result.mesh);
@@ -221,7 +282,9 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
                      {"rejected_outside", static_cast<double>(stats.rejected_outside)},
                      {"fill_inserted", static_cast<double>(stats.fill_inserted)},
                      {"merged", static_cast<double>(stats.merged)},
-                     {"flips", static_cast<double>(stats.flips)}};
+                     {"flips", static_cast<double>(stats.flips)},
+                     {"scaffold_inserted", static_cast<double>(stats.scaffold_inserted)},
+                     {"scaffold_removed", static_cast<double>(stats.scaffold_removed)}};
   return {};
 }
 

@@ -59,8 +59,10 @@ struct AdaptOptions {
 };
 
 struct Progress {
-  std::string_view stage;  // "boundary", "triangulate", "insert", "smooth", "quads", "report"
-  double fraction = 0.0;   // 0..1 within the stage, best effort
+  // "boundary", "triangulate", "scaffold" (meshes from 10k vertices), "insert", "fill",
+  // "reconnect", "smooth", "quads", "report"
+  std::string_view stage;
+  double fraction = 0.0;  // 0..1 within the stage, best effort
   std::int64_t vertices = 0;
 };
 using ProgressFn = std::function<void(const Progress&)>;
@@ -78,7 +80,7 @@ struct AdaptResult {
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;  // where the metric could not be met
   // What the generator did: generations, proposed, inserted, rejected_close, rejected_outside,
-  // fill_inserted, flips.
+  // fill_inserted, merged, flips, scaffold_inserted, scaffold_removed.
   std::vector<std::pair<std::string, double>> counters;
 };
 

@@ -197,7 +197,45 @@ class Inserter {
       for (int k = 0; k < n; ++k) stack_.push_back({out[k], tri_.vertex_index(out[k], x)});
     }
     stats_.flips += reconnect_from(tri_, stack_, 256);
+    clear_scaffold_near(x);
     return x;
+  }
+
+  // Removes the scaffold vertices closer than kScaffoldClear to the new vertex x (its
+  // neighbours, and those the candidate check passed by), before the front reaches them: the
+  // triangles ahead of a front row must stay large for its edges to be found.
+  void clear_scaffold_near(Index x) {
+    if (tri_.scaffold_alive == 0) return;
+    ring_.clear();
+    tri_.ring(x, ring_);
+    for (Index t : ring_)
+      for (Index y : tri_.v[t])
+        if (tri_.vflag[y] & kVScaffold) scaffold_hit_.push_back(y);
+    if (scaffold_hit_.empty()) return;
+    std::vector<Index> hits;
+    hits.swap(scaffold_hit_);
+    for (Index y : hits) {
+      if (!(tri_.vflag[y] & kVScaffold) || tri_.vt[y] == kNone) continue;
+      const Vec2 e = tri_.xy[y] - tri_.xy[x];
+      if (0.5 * (tri_.met[x].length(e) + tri_.met[y].length(e)) >= kScaffoldClear) continue;
+      remove_scaffold_vertex(y);
+    }
+  }
+
+  // Removes scaffold vertex y and reconnects where it was. A vertex that cannot be removed
+  // (exactly on a diagonal of its link) stays as an ordinary vertex. Returns whether removed.
+  bool remove_scaffold_vertex(Index y) {
+    changed_.clear();
+    const bool removed = tri_.remove_vertex(y, changed_);
+    tri_.vflag[y] = static_cast<std::uint8_t>(tri_.vflag[y] & ~kVScaffold);
+    --tri_.scaffold_alive;
+    if (removed) ++stats_.scaffold_removed;
+    stack_.clear();
+    for (Index t : changed_)
+      if (tri_.alive[t])
+        for (int j = 0; j < 3; ++j) stack_.push_back({t, j});
+    stats_.flips += reconnect_from(tri_, stack_, 256);
+    return removed;
   }
 
   // Cheap test before a full placement: is p, with the metric m of its source, outside (walk
@@ -270,17 +308,22 @@ class Inserter {
       vcall_ = 1;
     }
     // Whether a vertex of t is closer than `limit`, or a constrained edge of t than edge_close.
+    scaffold_hit_.clear();
     const auto near_in = [&](Index t) {
       const auto& v = tri_.v[t];
       for (int j = 0; j < 3; ++j) {
         const Index x = v[j];
         if (vstamp_[static_cast<std::size_t>(x)] != vcall_) {
           vstamp_[static_cast<std::size_t>(x)] = vcall_;
-          const Vec2 e = tri_.xy[x] - p;
-          const double l = 0.5 * (metric_length(mp, e) + metric_length(tri_.met[x], e));
-          if (l < limit) {
-            last_near_ = x;
-            return true;
+          if (tri_.scaffold_alive > 0 && (tri_.vflag[x] & kVScaffold)) {
+            scaffold_hit_.push_back(x);  // not a point of the mesh: cleared after insertion
+          } else {
+            const Vec2 e = tri_.xy[x] - p;
+            const double l = 0.5 * (metric_length(mp, e) + metric_length(tri_.met[x], e));
+            if (l < limit) {
+              last_near_ = x;
+              return true;
+            }
           }
         }
         if (tri_.constrained(t, j)) {
@@ -333,6 +376,8 @@ class Inserter {
   }
 
   std::vector<Index> visited_;
+  std::vector<Index> scaffold_hit_;  // scaffold vertices met by the last too_near()
+  std::vector<Index> changed_;
   std::vector<std::uint32_t> mark_;  // too_near(): triangle visited in flood number stamp_
   std::uint32_t stamp_ = 0;
   std::vector<std::uint32_t> vstamp_;  // too_near(): vertex measured in call number vcall_
@@ -395,6 +440,7 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used
       for (int j = 0; j < 3; ++j) {
         if (ends[j].longer(kFrontMax) || !ends[j].longer(kFrontMin)) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
+        if (tri.scaffold_alive > 0 && ((tri.vflag[a] | tri.vflag[b]) & kVScaffold)) continue;
         if (!used.insert(edge_key(a, b))) continue;
         front.push_back({a, b, t});
       }
@@ -684,6 +730,41 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
     ctx.progress("insert", 0.0, tri.num_vertices());
   }
   return {};
+}
+
+Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats,
+                       const std::vector<Vec2>& points) {
+  // Refusals here are not the front's: its counters are left as they were.
+  const std::int64_t rejected_close = stats.rejected_close;
+  const std::int64_t rejected_outside = stats.rejected_outside;
+  Inserter ins(tri, ctx, stats);
+  Index start = 0;
+  while (start < tri.num_tri_slots() && !tri.alive[start]) ++start;
+  if (start >= tri.num_tri_slots()) return {};
+  LocateHint h;
+  for (const Vec2& p : points) {
+    if (ctx.cancelled(256)) return cancelled("cancelled while inserting the scaffold");
+    const Index x = ins.try_insert(p, start, h, kScaffoldClear, kScaffoldClear);
+    if (x == kNone) continue;
+    tri.vflag[x] = static_cast<std::uint8_t>(tri.vflag[x] | kVScaffold);
+    ++tri.scaffold_alive;
+    ++stats.scaffold_inserted;
+    start = tri.vt[x];
+    h = tri.hint[x];
+  }
+  stats.rejected_close = rejected_close;
+  stats.rejected_outside = rejected_outside;
+  return {};
+}
+
+Index remove_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats) {
+  Inserter ins(tri, ctx, stats);
+  Index kept = 0;
+  for (Index x = 0; x < tri.num_vertices() && tri.scaffold_alive > 0; ++x) {
+    if (!(tri.vflag[x] & kVScaffold)) continue;
+    if (!ins.remove_scaffold_vertex(x)) ++kept;
+  }
+  return kept;
 }
 
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted,

@@ -24,6 +24,7 @@ struct AdvanceStats {
   std::int64_t fill_inserted = 0;
   std::int64_t merged = 0;  // candidates merged with a point of the same generation
   std::int64_t flips = 0;
+  std::int64_t scaffold_inserted = 0, scaffold_removed = 0;
 };
 
 // Candidate placement from start point s with inward normal n at metric target length.
@@ -137,6 +138,21 @@ inline constexpr double kRepairScreen = 0.75 * kRepairLong;
 // 4-point measure was below kRepairScreen. (Bit 62: vertex indices stay below 2^30; bit 63 marks
 // the fill's triangle keys.)
 inline std::uint64_t screened_key(std::uint64_t edge) { return edge | (std::uint64_t{1} << 62); }
+
+// The scaffold: interior points spaced several unit lengths apart (the vertices of a mesh of
+// the metric scaled down), inserted before the front starts, so that the triangles ahead of a
+// front row reach a scaffold point a few lengths away instead of the far side of the domain.
+// Each insertion's reconnection then stays local: without it, a new point of a row takes over
+// the fan of edges its neighbour had to the far side, whose size grows with the distance to it
+// (~N^(1/4) flips per vertex). The front clears a scaffold vertex as its points come within
+// kScaffoldClear of it; remove_scaffold() clears the rest. Points closer than kScaffoldClear to
+// a vertex or a boundary edge are not inserted.
+inline constexpr double kScaffoldClear = 3.0;
+Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats,
+                       const std::vector<Vec2>& points);
+// Removes every scaffold vertex still in `tri` (they keep their slots, flagged kVBox, until
+// tri.compact()). Returns how many could not be removed (they stay as ordinary vertices).
+Index remove_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats);
 
 // Splits edges longer than kFillSplit in the metric at their metric midpoint (vertex metrics,
 // and on the first pass, when measure_hidden, a 4-point quadrature of the field for edges near

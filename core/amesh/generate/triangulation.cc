@@ -226,6 +226,115 @@ void Tri::ring(Index x, std::vector<Index>& out) const {
   }
 }
 
+bool Tri::remove_vertex(Index x, std::vector<Index>& changed) {
+  std::vector<Index> r;
+  // Each flip takes one edge from x (the quad's new diagonal joins two of its neighbours): the
+  // star shrinks to three triangles in degree - 3 flips. While more than three are left, the
+  // link polygon (star-shaped from x) has an ear that x does not lie in nor on; the segment from
+  // x to that ear's tip enters the ear through its chord, so that edge's quad is strictly
+  // convex. Only x on a chord can block every ear (seen with four triangles left, x on a
+  // diagonal of its link: 1 of 8k scaffold vertices at 303k mesh vertices).
+  for (int guard = 0; guard < 1 << 16; ++guard) {
+    r.clear();
+    ring(x, r);
+    if (r.size() < 3) return false;
+    for (Index t : r) {
+      const int i = vertex_index(t, x);
+      if (nbr[t][next3(i)] == kNone || constrained(t, next3(i)) || constrained(t, prev3(i)))
+        return false;  // on the hull or a constrained edge
+    }
+    if (r.size() == 3) break;
+    bool flipped = false;
+    for (Index t : r) {
+      const int j = prev3(vertex_index(t, x));  // the edge (x, v[next3(i)])
+      if (!flippable(t, j)) continue;
+      const Index u = nbr[t][j];
+      flip(t, j);
+      changed.push_back(t);
+      changed.push_back(u);
+      flipped = true;
+      break;
+    }
+    if (!flipped) {
+      if (r.size() == 4) return merge_star4(x, r, changed);  // x on a diagonal of its link
+      return false;
+    }
+  }
+  if (r.size() != 3) return false;
+  // Three triangles (x, p, q), ... around x: the first becomes (c, p, q), taking the outer
+  // edges of the other two.
+  const Index t0 = r[0];
+  const int i0 = vertex_index(t0, x);
+  const Index p = v[t0][next3(i0)], q = v[t0][prev3(i0)];
+  Index c = kNone;
+  for (int k = 1; k < 3; ++k)
+    for (Index y : v[r[k]])
+      if (y != x && y != p && y != q) c = y;
+  if (c == kNone) return false;
+  v[t0][i0] = c;
+  for (int k = 1; k < 3; ++k) {
+    const Index t = r[k];
+    const int i = vertex_index(t, x);
+    const Index e0 = v[t][next3(i)], e1 = v[t][prev3(i)];  // its outer edge
+    // In t0 = (c, p, q) at (i0, i0 + 1, i0 + 2): edge next3(i0) is (q, c), prev3(i0) is (c, p).
+    const int j = (e0 == q || e1 == q) ? next3(i0) : prev3(i0);
+    nbr[t0][j] = nbr[t][i];
+    ref[t0][j] = ref[t][i];
+    relink(nbr[t][i], e0, e1, t0);
+    kill_triangle(t);
+  }
+  vt[p] = vt[q] = vt[c] = t0;
+  vt[x] = kNone;
+  vflag[x] = static_cast<std::uint8_t>(vflag[x] | kVBox);
+  changed.push_back(t0);
+  return true;
+}
+
+bool Tri::merge_star4(Index x, const std::vector<Index>& r, std::vector<Index>& changed) {
+  // The link y0..y3 (counter-clockwise; y_k, y_k+1 are the outer edge of r[k]) and, per outer
+  // edge, the triangle across it and its ref.
+  std::array<Index, 4> y, across;
+  std::array<std::int32_t, 4> oref;
+  for (int k = 0; k < 4; ++k) {
+    const Index t = r[static_cast<std::size_t>(k)];
+    const int i = vertex_index(t, x);
+    y[k] = v[t][next3(i)];
+    across[k] = nbr[t][i];
+    oref[k] = ref[t][i];
+  }
+  for (int k = 0; k < 4; ++k) {
+    const Index a = y[k], b = y[(k + 1) % 4], c = y[(k + 2) % 4], d = y[(k + 3) % 4];
+    if (geometry::orient2d(xy[a], xy[b], xy[c]) <= 0 ||
+        geometry::orient2d(xy[a], xy[c], xy[d]) <= 0)
+      continue;
+    for (Index t : r) kill_triangle(t);
+    const Index ta = add_triangle(a, b, c), tb = add_triangle(a, c, d);
+    // ta = (a, b, c): opposite a (b, c) is outer edge k + 1, opposite b (c, a) is tb, opposite c
+    // (a, b) is outer edge k. tb = (a, c, d): opposite a (c, d) is outer k + 2, opposite c (d, a)
+    // is outer k + 3, opposite d (a, c) is ta.
+    const auto outer = [&](Index t, int j, int k_out, Index e0, Index e1) {
+      nbr[t][j] = across[k_out];
+      ref[t][j] = oref[k_out];
+      relink(across[k_out], e0, e1, t);
+    };
+    outer(ta, 0, (k + 1) % 4, b, c);
+    nbr[ta][1] = tb;
+    outer(ta, 2, k, a, b);
+    outer(tb, 0, (k + 2) % 4, c, d);
+    outer(tb, 1, (k + 3) % 4, d, a);
+    nbr[tb][2] = ta;
+    vt[a] = vt[c] = ta;
+    vt[b] = ta;
+    vt[d] = tb;
+    vt[x] = kNone;
+    vflag[x] = static_cast<std::uint8_t>(vflag[x] | kVBox);
+    changed.push_back(ta);
+    changed.push_back(tb);
+    return true;
+  }
+  return false;
+}
+
 void Tri::compact() {
   const Index nv = num_vertices();
   std::vector<Index> vmap(nv, kNone);

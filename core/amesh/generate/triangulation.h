@@ -26,6 +26,8 @@ enum VertexFlag : std::uint8_t {
   kVBoundary = 1,  // on a constrained edge
   kVCorner = 2,    // must be kept where it is
   kVBox = 4,       // auxiliary bounding-box vertex (removed after boundary recovery)
+  kVScaffold = 8,  // coarse interior point that keeps the unmeshed region's triangles small;
+                   // removed as the front nears it (never part of the final mesh)
 };
 
 inline int next3(int j) { return j == 2 ? 0 : j + 1; }
@@ -51,6 +53,7 @@ class Tri {
   std::vector<std::array<Index, 3>> nbr;
   std::vector<std::array<std::int32_t, 3>> ref;
   std::vector<std::uint8_t> alive;
+  Index scaffold_alive = 0;  // vertices flagged kVScaffold (see insert_scaffold())
 
   Index num_vertices() const { return static_cast<Index>(xy.size()); }
   Index num_tri_slots() const { return static_cast<Index>(v.size()); }
@@ -103,8 +106,23 @@ class Tri {
   // the hull the fan starts at its first triangle). Appends to out.
   void ring(Index x, std::vector<Index>& out) const;
 
+  // Removes the interior vertex x (no constrained edge at it): flips its edges away until three
+  // triangles are left (each flip exact-checked), then merges those into one. The triangles it
+  // changed are appended to `changed` (for a reconnection). x keeps its slot, with no triangle
+  // (vt[x] = kNone) and flagged kVBox, until compact(). With four triangles left and no edge
+  // flippable (x exactly on a diagonal of its link), the four become two on that diagonal.
+  // False when x is on a constrained edge or the hull, or no edge at it can be flipped with more
+  // than four triangles left (x on a chord of every ear); the flips made before stay (the
+  // triangulation is valid either way).
+  bool remove_vertex(Index x, std::vector<Index>& changed);
+
   // Removes dead triangle slots and vertices flagged kVBox (they must have no live triangle).
   void compact();
+
+ private:
+  // remove_vertex() of x with the four triangles r around it (ring order) when no edge at x can
+  // be flipped: two triangles on the diagonal of its link that leaves both positive.
+  bool merge_star4(Index x, const std::vector<Index>& r, std::vector<Index>& changed);
 };
 
 }  // namespace amesh::gen
