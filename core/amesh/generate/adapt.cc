@@ -206,11 +206,12 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
   // advance again from the new points (a few rounds).
   std::vector<Index> seeds;
   Index scanned = 0;  // vertices below this were there when the previous round scanned
+  std::vector<std::uint64_t> centres;  // the triangles whose centroid the fill checked
   for (int round = 0; round < 4; ++round) {
     seeds.clear();
     const Index nv = tri.num_vertices();
     AMESH_RETURN_IF_ERROR(
-        gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured, scanned));
+        gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured, scanned, &centres));
     scanned = nv;
     if (seeds.empty() || round == 3) break;
     AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds, &measured));

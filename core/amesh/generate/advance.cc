@@ -768,7 +768,8 @@ Index remove_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats) {
 }
 
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted,
-                       bool measure_hidden, KeySet* measured, Index since) {
+                       bool measure_hidden, KeySet* measured, Index since,
+                       std::vector<std::uint64_t>* checked) {
   Inserter ins(tri, ctx, stats);
   struct Long {
     double len;
@@ -787,20 +788,30 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     Index near;  // a vertex of its triangle
   };
   std::vector<Centre> centres;
-  // Each triangle's centroid once across calls: its vertex set's key in `measured` (edge keys
-  // have the top bit clear).
+  // Each triangle's centroid once across calls: the key of its vertex set is kept per triangle
+  // slot in *checked. (A triangle flipped away and back may come back in another slot and is
+  // then checked again, with the same outcome: its centroid was refused before, and the mesh
+  // around it only gained vertices since.) The keys of every triangle in a set, as before, sent
+  // each of the first scan's insertions to a random line of a table of 16M slots at 1M
+  // vertices: a tenth of the run.
+  if (checked && measure_hidden) checked->resize(static_cast<std::size_t>(tri.num_tri_slots()), 0);
   const auto centre_unchecked = [&](Index t) {
-    if (!measured) return true;
+    if (!checked) return true;
     std::array<Index, 3> sv = tri.v[t];
     std::sort(sv.begin(), sv.end());
     std::uint64_t key = static_cast<std::uint32_t>(sv[0]);
     key = key * 0x9e3779b97f4a7c15ULL + static_cast<std::uint32_t>(sv[1]);
     key = key * 0x9e3779b97f4a7c15ULL + static_cast<std::uint32_t>(sv[2]);
-    return measured->insert(key | (std::uint64_t{1} << 63));
+    key |= std::uint64_t{1} << 63;  // never 0, the empty slot
+    std::uint64_t& c = (*checked)[static_cast<std::size_t>(t)];
+    if (c == key) return false;
+    c = key;
+    return true;
   };
-  // The first full scan adds up to a key per triangle and per edge to `measured`.
+  // The first full scan adds up to two keys per edge (1.5 edges per triangle) to `measured`;
+  // chi: 2.2 per triangle.
   if (measured && since == 0 && measure_hidden)
-    measured->reserve(measured->size() + 3 * static_cast<std::size_t>(tri.num_tri_slots()));
+    measured->reserve(measured->size() + 5 * static_cast<std::size_t>(tri.num_tri_slots()) / 2);
   if (since > 0) {  // the first pass too is confined to what changed since the earlier scan
     for (Index x = since; x < tri.num_vertices(); ++x) fresh.push_back(x);
   }

@@ -162,9 +162,12 @@ Index remove_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats);
 // edge that survives from one call to the next is not measured again.
 // With `since` > 0, only the triangles around the vertices numbered `since` and above (those
 // inserted after an earlier call scanned the mesh) and their neighbours are examined.
+// `checked` (optional) remembers, per triangle slot, the triangle whose centroid metric was
+// checked, so that a triangle that survives from one call to the next is not checked again.
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats,
                        std::vector<Index>* inserted = nullptr, bool measure_hidden = true,
-                       KeySet* measured = nullptr, Index since = 0);
+                       KeySet* measured = nullptr, Index since = 0,
+                       std::vector<std::uint64_t>* checked = nullptr);
 
 // Last resort for edges still longer than the fill's threshold (their splits were refused: a
 // vertex lies close to every split point): flips each into the quad's other diagonal when that
