@@ -190,6 +190,14 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
   AMESH_RETURN_IF_ERROR(refuse_far_too_fine(tri, ctx, &complexity));
   clock.lap("triangulate");
 
+  // Room for the mesh the metric asks for (the paper's cases come out at 1.06-1.31 times the
+  // estimate), so that its arrays are not copied as they grow: each doubling of a 1M-vertex
+  // mesh's arrays faulted in fresh pages. Capped, as the estimate may be far off.
+  if (complexity > 0) {
+    const double nv = std::min({1.4 * complexity, 4e6, static_cast<double>(options.max_vertices)});
+    const auto n = static_cast<std::size_t>(nv) + static_cast<std::size_t>(tri.num_vertices());
+    tri.reserve(n, 2 * n);
+  }
   gen::AdvanceStats stats;
   if (complexity > kScaffoldFrom) {
     ctx.progress("scaffold", 0.0, tri.num_vertices());

@@ -6,6 +6,19 @@
 
 namespace amesh::gen {
 
+void Tri::reserve(std::size_t vertices, std::size_t triangles) {
+  xy.reserve(vertices);
+  met.reserve(vertices);
+  lm.reserve(vertices);
+  hint.reserve(vertices);
+  vflag.reserve(vertices);
+  vt.reserve(vertices);
+  v.reserve(triangles);
+  nbr.reserve(triangles);
+  ref.reserve(triangles);
+  alive.reserve(triangles);
+}
+
 Index Tri::add_vertex(Vec2 p, const Metric2& m, LocateHint h, std::uint8_t flags) {
   xy.push_back(p);
   met.push_back(m);
@@ -348,12 +361,13 @@ void Tri::compact() {
   for (Index t = 0; t < nt; ++t) {
     if (alive[t]) tmap[t] = ntn++;
   }
+  // In place (the maps are increasing: each element moves down or stays), so that a large mesh
+  // is not copied into freshly allocated arrays (their page faults were 1% of a 1M-vertex run).
   auto shrink = [](auto& vec, const std::vector<Index>& map, Index n) {
-    std::remove_reference_t<decltype(vec)> out;
-    out.reserve(n);
+    std::size_t w = 0;
     for (std::size_t i = 0; i < map.size(); ++i)
-      if (map[i] != kNone) out.push_back(vec[i]);
-    vec.swap(out);
+      if (map[i] != kNone) vec[w++] = vec[i];
+    vec.resize(static_cast<std::size_t>(n));
   };
   shrink(xy, vmap, nvn);
   shrink(met, vmap, nvn);

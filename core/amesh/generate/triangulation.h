@@ -58,6 +58,9 @@ class Tri {
   Index num_vertices() const { return static_cast<Index>(xy.size()); }
   Index num_tri_slots() const { return static_cast<Index>(v.size()); }
 
+  // Room for this many vertices and triangle slots without reallocating (address space only:
+  // pages are touched as the arrays fill).
+  void reserve(std::size_t vertices, std::size_t triangles);
   Index add_vertex(Vec2 p, const Metric2& m, LocateHint h, std::uint8_t flags);
   Index add_triangle(Index a, Index b, Index c);  // neighbours -1, refs -1
   void kill_triangle(Index t);
