@@ -160,7 +160,12 @@ namespace {
 
 class Inserter {
  public:
-  Inserter(Tri& tri, Context& ctx, AdvanceStats& stats) : tri_(tri), ctx_(ctx), stats_(stats) {}
+  // The per-triangle and per-vertex marks grow with the mesh within the room reserved for it
+  // (adapt() reserves the estimated mesh): no copies as they grow.
+  Inserter(Tri& tri, Context& ctx, AdvanceStats& stats) : tri_(tri), ctx_(ctx), stats_(stats) {
+    mark_.reserve(tri.v.capacity());
+    vstamp_.reserve(tri.xy.capacity());
+  }
 
   // Tries to insert p (walk from start triangle). Returns the new vertex or kNone.
   // Closer than `too_close` to a vertex, or than `edge_close` to a boundary edge (in the metric)
@@ -302,7 +307,7 @@ class Inserter {
     // The answer is an "any": each vertex (shared by several of the triangles) is measured
     // once, by a per-call stamp.
     const std::size_t nv = static_cast<std::size_t>(tri_.num_vertices());
-    if (vstamp_.size() < nv) vstamp_.resize(std::max(nv, 2 * vstamp_.size()), 0);
+    if (vstamp_.size() < nv) vstamp_.resize(nv, 0);
     if (++vcall_ == 0) {  // wrapped: clear the stamps
       std::fill(vstamp_.begin(), vstamp_.end(), 0);
       vcall_ = 1;
@@ -453,6 +458,10 @@ class PlacedDirections {
  public:
   // False when a direction within `same` (cosine) of d was placed from x before; otherwise
   // remembers d and returns true.
+  void reserve(std::size_t n) {
+    n_.reserve(n);
+    d_.reserve(n);
+  }
   bool seen_or_add(Index x, Vec2 d, double same) {
     const auto i = static_cast<std::size_t>(x);
     if (i >= n_.size()) {
@@ -561,7 +570,9 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   std::vector<Request> requests;
   std::vector<Index> fresh;
   PlacedDirections dirs;
+  dirs.reserve(tri.xy.capacity());
   std::vector<std::pair<std::int64_t, Index>> born;  // generation and source of each vertex
+  born.reserve(tri.xy.capacity());
   std::vector<std::pair<Index, Index>> walked_from;  // this generation's (point, source) walked
   std::vector<Index> moved;                          // this generation's merged (moved) points
   while (!front.empty()) {
@@ -696,7 +707,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       if (x != kNone) {
         fresh.push_back(x);
         ++stats.inserted;
-        if (static_cast<std::size_t>(x) >= born.size()) born.resize(2 * x + 16, {-1, kNone});
+        if (static_cast<std::size_t>(x) >= born.size()) born.resize(x + x / 8 + 16, {-1, kNone});
         born[static_cast<std::size_t>(x)] = {stats.generations, c.source};
         if (walked && c.walked) walked_from.push_back({x, c.source});
       } else if (c.source != kNone) {
