@@ -152,6 +152,7 @@ Status build_scaffold(const AdaptInput& input, const AdaptOptions& options, gen:
   const ScaledField coarse_field(ctx.field(), 1.0 / (kScaffoldScale * kScaffoldScale));
   AdaptInput coarse;
   coarse.domain = input.domain;
+  // Non-owning (an empty owner): coarse_field outlives the call below.
   coarse.metric = std::shared_ptr<const MetricField>(std::shared_ptr<void>(), &coarse_field);
   AdaptOptions o = options;
   o.gradation = 0.0;

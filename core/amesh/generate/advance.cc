@@ -216,19 +216,17 @@ class Inserter {
     for (Index t : ring_)
       for (Index y : tri_.v[t])
         if (tri_.vflag[y] & kVScaffold) scaffold_hit_.push_back(y);
-    if (scaffold_hit_.empty()) return;
-    std::vector<Index> hits;
-    hits.swap(scaffold_hit_);
-    for (Index y : hits) {
-      if (!(tri_.vflag[y] & kVScaffold) || tri_.vt[y] == kNone) continue;
+    for (Index y : scaffold_hit_) {  // (a vertex may be listed more than once)
+      if (!(tri_.vflag[y] & kVScaffold)) continue;
       const Vec2 e = tri_.xy[y] - tri_.xy[x];
       if (0.5 * (tri_.met[x].length(e) + tri_.met[y].length(e)) >= kScaffoldClear) continue;
       remove_scaffold_vertex(y);
     }
+    scaffold_hit_.clear();
   }
 
-  // Removes scaffold vertex y and reconnects where it was. A vertex that cannot be removed
-  // (exactly on a diagonal of its link) stays as an ordinary vertex. Returns whether removed.
+  // Removes scaffold vertex y and reconnects where it was. A vertex Tri::remove_vertex() cannot
+  // remove (none seen) stays as an ordinary vertex. Returns whether it was removed.
   bool remove_scaffold_vertex(Index y) {
     changed_.clear();
     const bool removed = tri_.remove_vertex(y, changed_);

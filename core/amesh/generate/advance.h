@@ -94,7 +94,8 @@ class KeySet {
   // The slot holding `key`, or the first empty one of its sequence (the table is never full).
   std::size_t find(std::uint64_t key) const {
     const std::size_t mask = slots_.size() - 1;
-    // Keys with hashed high halves (the fill's triangle keys) spread by those bits.
+    // (Bit 62 of a screened key shifts out of any table below 2^33 slots: it shares the edge's
+    // slots.)
     const std::uint64_t hi = key >> 32;
     const std::uint64_t lo = (key & 0xffffffffULL) * 0x9E3779B97F4A7C15ULL;
     std::size_t i = static_cast<std::size_t>((hi << 3) + (lo >> 61)) & mask;
@@ -135,8 +136,7 @@ inline constexpr double kFillSplit = 1.7;
 inline constexpr double kRepairLong = 1.9;  // below the report's 2.0, with room for its rounding
 inline constexpr double kRepairScreen = 0.75 * kRepairLong;
 // The key that marks, in a set of measured edges, an edge (key edge_key(min, max)) whose
-// 4-point measure was below kRepairScreen. (Bit 62: vertex indices stay below 2^30; bit 63 marks
-// the fill's triangle keys.)
+// 4-point measure was below kRepairScreen. (Bit 62: vertex indices stay below 2^30.)
 inline std::uint64_t screened_key(std::uint64_t edge) { return edge | (std::uint64_t{1} << 62); }
 
 // The scaffold: interior points spaced several unit lengths apart (the vertices of a mesh of
