@@ -167,13 +167,7 @@ Status build_scaffold(const AdaptInput& input, const AdaptOptions& options, gen:
     if (ctx.was_cancelled()) return cancelled("cancelled while building the scaffold");
     return {};  // no scaffold: the front works without, only slower
   }
-  const Mesh& m = r->mesh;
-  std::vector<char> on_boundary(m.xy.size(), 0);
-  for (const auto& e : m.edge) on_boundary[e[0]] = on_boundary[e[1]] = 1;
-  std::vector<Vec2> points;
-  for (std::size_t i = 0; i < m.xy.size(); ++i)
-    if (!on_boundary[i]) points.push_back(m.xy[i]);
-  return gen::insert_scaffold(tri, ctx, stats, points);
+  return gen::insert_scaffold(tri, ctx, stats, r->mesh);
 }
 
 // Everything after the metric field is settled: boundary to report, into `result`.

@@ -173,7 +173,7 @@ class Inserter {
   Index try_insert(Vec2 p, Index start, LocateHint hint_seed, double too_close,
                    double edge_close = kEdgeClose) {
     if (!is_finite(p)) return kNone;
-    WalkResult w = tri_.walk(start, p, 1 << 16);
+    WalkResult w = tri_.walk(start, p, 1 << 16, go_around_);
     if (w.kind == WalkResult::kBlocked || w.kind == WalkResult::kFailed ||
         w.kind == WalkResult::kOnVertex) {
       ++stats_.rejected_outside;
@@ -249,6 +249,10 @@ class Inserter {
     if (w.kind != WalkResult::kInside && w.kind != WalkResult::kOnEdge) return true;
     return too_near(p, m, w.tri, limit);
   }
+
+  // Locate points by walks that go around holes and re-entrant corners (Tri::walk go_around):
+  // for points known to be inside the domain, far from where the walk starts.
+  void set_go_around(bool on) { go_around_ = on; }
 
   // The vertex the last refused candidate was too close to (kNone: a boundary edge, or the
   // walk, refused it).
@@ -368,6 +372,7 @@ class Inserter {
   Context& ctx_;
   AdvanceStats& stats_;
   Index last_near_ = kNone;
+  bool go_around_ = false;
   std::vector<std::pair<Index, int>> stack_;
   std::vector<Index> ring_;
   // Distance from p to the segment [a, b], in the metric m.
@@ -741,25 +746,82 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   return {};
 }
 
-Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats,
-                       const std::vector<Vec2>& points) {
+Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats, const Mesh& coarse) {
   // Refusals here are not the front's: its counters are left as they were.
   const std::int64_t rejected_close = stats.rejected_close;
   const std::int64_t rejected_outside = stats.rejected_outside;
   Inserter ins(tri, ctx, stats);
-  Index start = 0;
-  while (start < tri.num_tri_slots() && !tri.alive[start]) ++start;
-  if (start >= tri.num_tri_slots()) return {};
-  LocateHint h;
-  for (const Vec2& p : points) {
-    if (ctx.cancelled(256)) return cancelled("cancelled while inserting the scaffold");
-    const Index x = ins.try_insert(p, start, h, kScaffoldClear, kScaffoldClear);
-    if (x == kNone) continue;
-    tri.vflag[x] = static_cast<std::uint8_t>(tri.vflag[x] | kVScaffold);
-    ++tri.scaffold_alive;
-    ++stats.scaffold_inserted;
-    start = tri.vt[x];
-    h = tri.hint[x];
+  ins.set_go_around(true);
+  Index first = 0;
+  while (first < tri.num_tri_slots() && !tri.alive[first]) ++first;
+  if (first >= tri.num_tri_slots()) return {};
+  const std::size_t n = coarse.xy.size();
+  std::vector<char> boundary(n, 0);
+  for (const auto& e : coarse.edge) boundary[e[0]] = boundary[e[1]] = 1;
+  // The coarse mesh's vertex neighbours (CSR). Each point is walked to from the triangle of an
+  // inserted neighbour: the coarse edge between them lies in the domain, where a walk from the
+  // point inserted just before may be blocked by a hole or a re-entrant corner in between.
+  std::vector<std::size_t> off(n + 1, 0);
+  for (const auto& t : coarse.tri)
+    for (Index x : t) off[static_cast<std::size_t>(x) + 1] += 2;
+  for (std::size_t k = 0; k < n; ++k) off[k + 1] += off[k];
+  std::vector<Index> adj(off[n]);
+  {
+    std::vector<std::size_t> fill(off.begin(), off.end() - 1);
+    for (const auto& t : coarse.tri)
+      for (int k = 0; k < 3; ++k) {
+        const auto x = static_cast<std::size_t>(t[k]);
+        adj[fill[x]++] = t[(k + 1) % 3];
+        adj[fill[x]++] = t[(k + 2) % 3];
+      }
+  }
+  std::vector<Index> fine(n, kNone);  // the scaffold vertex made from coarse vertex i
+  std::vector<char> seen(n, 0);
+  std::vector<std::size_t> queue;
+  Index last = first;  // triangle of the last scaffold vertex inserted
+  LocateHint last_hint;
+  // A point in the coarse mesh's breadth-first order, from up to 4 inserted neighbours'
+  // triangles, then from the last one inserted.
+  const auto place = [&](std::size_t i) {
+    int tries = 0;
+    const auto attempt = [&](Index start, LocateHint h) {
+      ++tries;
+      const std::int64_t outside = stats.rejected_outside;
+      const Index x = ins.try_insert(coarse.xy[i], start, h, kScaffoldClear, kScaffoldClear);
+      if (x != kNone) {
+        tri.vflag[x] = static_cast<std::uint8_t>(tri.vflag[x] | kVScaffold);
+        ++tri.scaffold_alive;
+        ++stats.scaffold_inserted;
+        fine[i] = x;
+        last = tri.vt[x];
+        last_hint = tri.hint[x];
+        return true;
+      }
+      return stats.rejected_outside == outside;  // refused as too close: done with it
+    };
+    for (std::size_t k = off[i]; k < off[i + 1] && tries < 4; ++k) {
+      const Index y = fine[static_cast<std::size_t>(adj[k])];
+      if (y == kNone || tri.vt[y] == kNone) continue;
+      if (attempt(tri.vt[y], tri.hint[y])) return;
+    }
+    attempt(last, last_hint);
+  };
+  for (std::size_t root = 0; root < n; ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    queue.assign(1, root);
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::size_t i = queue[q];
+      if (ctx.cancelled(256)) return cancelled("cancelled while inserting the scaffold");
+      if (!boundary[i]) place(i);
+      for (std::size_t k = off[i]; k < off[i + 1]; ++k) {
+        const auto y = static_cast<std::size_t>(adj[k]);
+        if (!seen[y]) {
+          seen[y] = 1;
+          queue.push_back(y);
+        }
+      }
+    }
   }
   stats.rejected_close = rejected_close;
   stats.rejected_outside = rejected_outside;

@@ -158,7 +158,7 @@ void Tri::flip(Index t, int j) {
   vt[c] = u;
 }
 
-WalkResult Tri::walk(Index start, Vec2 p, int max_steps) const {
+WalkResult Tri::walk(Index start, Vec2 p, int max_steps, bool go_around) const {
   WalkResult r;
   Index t = start;
   Index prev = kNone;
@@ -169,6 +169,7 @@ WalkResult Tri::walk(Index start, Vec2 p, int max_steps) const {
     int zj[3];
     bool moved = false;
     const int off = static_cast<int>(rot++ % 3);  // rotating start: no cycles on degenerate input
+    int blocked = -1;
     for (int s = 0; s < 3; ++s) {
       const int j = (s + off) % 3;
       // p is strictly in front of the edge just crossed (it was strictly behind it from the
@@ -177,6 +178,10 @@ WalkResult Tri::walk(Index start, Vec2 p, int max_steps) const {
       const int o = geometry::orient2d(xy[tv[next3(j)]], xy[tv[prev3(j)]], p);
       if (o < 0) {
         if (nbr[t][j] == kNone || ref[t][j] >= 0) {
+          if (go_around) {  // another edge p is beyond may lead on
+            if (blocked < 0) blocked = j;
+            continue;
+          }
           r.kind = WalkResult::kBlocked;
           r.tri = t;
           r.local = j;
@@ -191,6 +196,11 @@ WalkResult Tri::walk(Index start, Vec2 p, int max_steps) const {
     }
     if (moved) continue;
     r.tri = t;
+    if (blocked >= 0) {
+      r.kind = WalkResult::kBlocked;
+      r.local = blocked;
+      return r;
+    }
     if (zeros == 0) {
       r.kind = WalkResult::kInside;
     } else if (zeros == 1) {

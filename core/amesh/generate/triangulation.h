@@ -103,7 +103,10 @@ class Tri {
 
   // Visibility walk from `start` towards p with exact orientation tests; stops at a
   // constrained edge or the hull (kBlocked). Bounded number of steps (kFailed beyond).
-  WalkResult walk(Index start, Vec2 p, int max_steps = 1 << 20) const;
+  // go_around: at a constrained edge that p is beyond, leave by another edge p is beyond when
+  // there is one (kBlocked only when every such edge is constrained): across a domain with holes
+  // or re-entrant corners, where the first edge tested may face the boundary.
+  WalkResult walk(Index start, Vec2 p, int max_steps = 1 << 20, bool go_around = false) const;
 
   // The triangles around vertex x in counter-clockwise order, starting at vt[x] (for a vertex on
   // the hull the fan starts at its first triangle). Appends to out.

@@ -164,59 +164,69 @@ TEST(RemoveVertex, EveryInteriorVertexCanBeRemovedInAnyOrder) {
 // vertices of a mesh 6 times coarser): the same number of points within a few percent, far
 // fewer flips per point (without, each new point of a row takes over its neighbour's fan of
 // edges to the far side: 11 flips per point here, 3-4 with the scaffold), and no scaffold
-// vertex left in the triangulation.
+// vertex left in the triangulation. On the square and on a square with two holes, where each
+// point must be found around the holes: every interior point of the coarse mesh is inserted.
 TEST(Scaffold, KeepsTheFrontsInsertionsLocalAndLeavesNothingBehind) {
   const double h = 0.005;
   auto field = test::constant_field(Metric2::isotropic(h));
-  const auto front = [&](const std::vector<Vec2>* scaffold, gen::AdvanceStats& stats) {
-    test::Ctx c(field);
-    auto bp = gen::discretize_boundary(Domain::unit_square(), c.ctx);
-    EXPECT_TRUE(bp.has_value());
-    auto tri = gen::initial_triangulation(*bp, c.ctx);
-    EXPECT_TRUE(tri.has_value());
-    if (scaffold) {
-      EXPECT_TRUE(gen::insert_scaffold(*tri, c.ctx, stats, *scaffold).ok());
-      EXPECT_GT(tri->scaffold_alive, 0);
-    }
-    const std::int64_t flips_before = stats.flips;
-    EXPECT_TRUE(gen::advance_front(*tri, c.ctx, stats).ok());
-    stats.flips -= flips_before;  // the front's own (and the removals' it triggered)
-    EXPECT_EQ(gen::remove_scaffold(*tri, c.ctx, stats), 0);
-    EXPECT_EQ(tri->scaffold_alive, 0);
-    EXPECT_EQ(gen::check_tri(*tri), "");
-    Index isolated = 0;
-    for (Index x = 0; x < tri->num_vertices(); ++x) {
-      EXPECT_FALSE(tri->vflag[x] & gen::kVScaffold);
-      if (tri->vt[x] == kNone) {
-        ++isolated;
-        EXPECT_TRUE(tri->vflag[x] & gen::kVBox);
-        EXPECT_FALSE(referenced(*tri, x));
+  Domain holes = Domain::unit_square();
+  for (const Vec2 c : {Vec2{0.3, 0.5}, Vec2{0.7, 0.5}}) {
+    BoundaryLoop l = test::make_loop(test::circle(c, 0.12, 48, /*cw=*/true), 5);
+    l.corner.assign(48, true);
+    holes.loops.push_back(l);
+  }
+  for (const Domain& d : {Domain::unit_square(), holes}) {
+    SCOPED_TRACE(d.loops.size() == 1 ? "square" : "square with two holes");
+    const auto front = [&](const Mesh* scaffold, gen::AdvanceStats& stats) {
+      test::Ctx c(field);
+      auto bp = gen::discretize_boundary(d, c.ctx);
+      EXPECT_TRUE(bp.has_value());
+      auto tri = gen::initial_triangulation(*bp, c.ctx);
+      EXPECT_TRUE(tri.has_value());
+      if (scaffold) {
+        EXPECT_TRUE(gen::insert_scaffold(*tri, c.ctx, stats, *scaffold).ok());
+        EXPECT_GT(tri->scaffold_alive, 0);
       }
-    }
-    EXPECT_EQ(isolated, stats.scaffold_removed);
-    return tri->num_vertices() - isolated;
-  };
-  gen::AdvanceStats plain;
-  const Index n_plain = front(nullptr, plain);
+      const std::int64_t flips_before = stats.flips;
+      EXPECT_TRUE(gen::advance_front(*tri, c.ctx, stats).ok());
+      stats.flips -= flips_before;  // the front's own (and the removals' it triggered)
+      EXPECT_EQ(gen::remove_scaffold(*tri, c.ctx, stats), 0);
+      EXPECT_EQ(tri->scaffold_alive, 0);
+      EXPECT_EQ(gen::check_tri(*tri), "");
+      Index isolated = 0;
+      for (Index x = 0; x < tri->num_vertices(); ++x) {
+        EXPECT_FALSE(tri->vflag[x] & gen::kVScaffold);
+        if (tri->vt[x] == kNone) {
+          ++isolated;
+          EXPECT_TRUE(tri->vflag[x] & gen::kVBox);
+          EXPECT_FALSE(referenced(*tri, x));
+        }
+      }
+      EXPECT_EQ(isolated, stats.scaffold_removed);
+      return tri->num_vertices() - isolated;
+    };
+    gen::AdvanceStats plain;
+    const Index n_plain = front(nullptr, plain);
 
-  auto coarse = adapt({Domain::unit_square(), test::constant_field(Metric2::isotropic(6 * h))});
-  ASSERT_TRUE(coarse.has_value());
-  std::vector<char> on_boundary(coarse->mesh.xy.size(), 0);
-  for (const auto& e : coarse->mesh.edge) on_boundary[e[0]] = on_boundary[e[1]] = 1;
-  std::vector<Vec2> points;
-  for (std::size_t i = 0; i < coarse->mesh.xy.size(); ++i)
-    if (!on_boundary[i]) points.push_back(coarse->mesh.xy[i]);
-  gen::AdvanceStats with;
-  const Index n_with = front(&points, with);
+    auto coarse = adapt({d, test::constant_field(Metric2::isotropic(6 * h))});
+    ASSERT_TRUE(coarse.has_value());
+    std::vector<char> on_boundary(coarse->mesh.xy.size(), 0);
+    for (const auto& e : coarse->mesh.edge) on_boundary[e[0]] = on_boundary[e[1]] = 1;
+    const auto interior =
+        static_cast<std::int64_t>(std::count(on_boundary.begin(), on_boundary.end(), 0));
+    gen::AdvanceStats with;
+    const Index n_with = front(&coarse->mesh, with);
 
-  EXPECT_GT(with.scaffold_inserted, static_cast<std::int64_t>(points.size() / 2));
-  EXPECT_EQ(with.scaffold_removed, with.scaffold_inserted);
-  EXPECT_NEAR(static_cast<double>(n_with), static_cast<double>(n_plain), 0.03 * n_plain);
-  const double fpv_plain = static_cast<double>(plain.flips) / static_cast<double>(n_plain);
-  const double fpv_with = static_cast<double>(with.flips) / static_cast<double>(n_with);
-  RecordProperty("flips_per_vertex_plain", std::to_string(fpv_plain));
-  RecordProperty("flips_per_vertex_scaffold", std::to_string(fpv_with));
-  EXPECT_LT(fpv_with, 0.6 * fpv_plain) << fpv_plain << " -> " << fpv_with;
+    // Interior coarse points are at least 6 fine lengths from the boundary: none is refused.
+    EXPECT_EQ(with.scaffold_inserted, interior);
+    EXPECT_EQ(with.scaffold_removed, with.scaffold_inserted);
+    EXPECT_NEAR(static_cast<double>(n_with), static_cast<double>(n_plain), 0.03 * n_plain);
+    const double fpv_plain = static_cast<double>(plain.flips) / static_cast<double>(n_plain);
+    const double fpv_with = static_cast<double>(with.flips) / static_cast<double>(n_with);
+    RecordProperty("flips_per_vertex_plain", std::to_string(fpv_plain));
+    RecordProperty("flips_per_vertex_scaffold", std::to_string(fpv_with));
+    EXPECT_LT(fpv_with, 0.6 * fpv_plain) << fpv_plain << " -> " << fpv_with;
+  }
 }
 
 // adapt() builds the scaffold from 20k vertices on: on a square with a hole (scaffold points
