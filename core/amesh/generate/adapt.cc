@@ -167,6 +167,7 @@ Status build_scaffold(const AdaptInput& input, const AdaptOptions& options, gen:
     if (ctx.was_cancelled()) return cancelled("cancelled while building the scaffold");
     return {};  // no scaffold: the front works without, only slower
   }
+  if (!build_adjacency(r->mesh).ok()) return {};
   return gen::insert_scaffold(tri, ctx, stats, r->mesh);
 }
 

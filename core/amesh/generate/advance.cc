@@ -758,23 +758,18 @@ Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats, const Mesh& 
   const std::size_t n = coarse.xy.size();
   std::vector<char> boundary(n, 0);
   for (const auto& e : coarse.edge) boundary[e[0]] = boundary[e[1]] = 1;
-  // The coarse mesh's vertex neighbours (CSR). Each point is walked to from the triangle of an
-  // inserted neighbour: the coarse edge between them lies in the domain, where a walk from the
-  // point inserted just before may be blocked by a hole or a re-entrant corner in between.
-  std::vector<std::size_t> off(n + 1, 0);
-  for (const auto& t : coarse.tri)
-    for (Index x : t) off[static_cast<std::size_t>(x) + 1] += 2;
-  for (std::size_t k = 0; k < n; ++k) off[k + 1] += off[k];
-  std::vector<Index> adj(off[n]);
-  {
-    std::vector<std::size_t> fill(off.begin(), off.end() - 1);
-    for (const auto& t : coarse.tri)
-      for (int k = 0; k < 3; ++k) {
-        const auto x = static_cast<std::size_t>(t[k]);
-        adj[fill[x]++] = t[(k + 1) % 3];
-        adj[fill[x]++] = t[(k + 2) % 3];
-      }
-  }
+  // Each point is walked to from the triangle of an inserted neighbour in the coarse mesh (found
+  // through the triangles around it, v2t): the coarse edge between them lies in the domain,
+  // where a walk from the point inserted just before may be blocked by a hole or a re-entrant
+  // corner in between.
+  if (coarse.v2t_offsets.size() != n + 1)
+    return invalid_argument("scaffold mesh without adjacency");
+  const auto& off = coarse.v2t_offsets;
+  const auto neighbours = [&](std::size_t i, auto&& visit) {
+    for (Index k = off[i]; k < off[i + 1]; ++k)
+      for (Index y : coarse.tri[static_cast<std::size_t>(coarse.v2t[static_cast<std::size_t>(k)])])
+        if (static_cast<std::size_t>(y) != i && visit(static_cast<std::size_t>(y))) return;
+  };
   std::vector<Index> fine(n, kNone);  // the scaffold vertex made from coarse vertex i
   std::vector<char> seen(n, 0);
   std::vector<std::size_t> queue;
@@ -799,12 +794,13 @@ Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats, const Mesh& 
       }
       return stats.rejected_outside == outside;  // refused as too close: done with it
     };
-    for (std::size_t k = off[i]; k < off[i + 1] && tries < 4; ++k) {
-      const Index y = fine[static_cast<std::size_t>(adj[k])];
-      if (y == kNone || tri.vt[y] == kNone) continue;
-      if (attempt(tri.vt[y], tri.hint[y])) return;
-    }
-    attempt(last, last_hint);
+    bool done = false;
+    neighbours(i, [&](std::size_t j) {
+      const Index y = fine[j];
+      if (y != kNone && tri.vt[y] != kNone) done = attempt(tri.vt[y], tri.hint[y]);
+      return done || tries >= 4;
+    });
+    if (!done) attempt(last, last_hint);
   };
   for (std::size_t root = 0; root < n; ++root) {
     if (seen[root]) continue;
@@ -814,13 +810,13 @@ Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats, const Mesh& 
       const std::size_t i = queue[q];
       if (ctx.cancelled(256)) return cancelled("cancelled while inserting the scaffold");
       if (!boundary[i]) place(i);
-      for (std::size_t k = off[i]; k < off[i + 1]; ++k) {
-        const auto y = static_cast<std::size_t>(adj[k]);
+      neighbours(i, [&](std::size_t y) {
         if (!seen[y]) {
           seen[y] = 1;
           queue.push_back(y);
         }
-      }
+        return false;
+      });
     }
   }
   stats.rejected_close = rejected_close;

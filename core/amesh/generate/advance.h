@@ -148,7 +148,8 @@ inline std::uint64_t screened_key(std::uint64_t edge) { return edge | (std::uint
 // kScaffoldClear of it; remove_scaffold() clears the rest. Points closer than kScaffoldClear to
 // a vertex or a boundary edge are not inserted.
 inline constexpr double kScaffoldClear = 3.0;
-// `coarse`: a mesh of the domain whose interior vertices are the scaffold's points.
+// `coarse`: a mesh of the domain, with its adjacency built (build_adjacency), whose interior
+// vertices are the scaffold's points.
 Status insert_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats, const Mesh& coarse);
 // Removes every scaffold vertex still in `tri` (they keep their slots, flagged kVBox, until
 // tri.compact()). Returns how many could not be removed (they stay as ordinary vertices).

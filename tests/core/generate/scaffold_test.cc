@@ -210,6 +210,7 @@ TEST(Scaffold, KeepsTheFrontsInsertionsLocalAndLeavesNothingBehind) {
 
     auto coarse = adapt({d, test::constant_field(Metric2::isotropic(6 * h))});
     ASSERT_TRUE(coarse.has_value());
+    ASSERT_TRUE(build_adjacency(coarse->mesh).ok());
     std::vector<char> on_boundary(coarse->mesh.xy.size(), 0);
     for (const auto& e : coarse->mesh.edge) on_boundary[e[0]] = on_boundary[e[1]] = 1;
     const auto interior =
