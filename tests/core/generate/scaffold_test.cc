@@ -1,5 +1,5 @@
 // Vertex removal (gen::Tri::remove_vertex) and the scaffold that keeps the front's insertions
-// local (gen::insert_scaffold / remove_scaffold, and adapt() from 20k vertices on).
+// local (gen::insert_scaffold / remove_scaffold, and adapt() from 10k vertices on).
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -230,10 +230,9 @@ TEST(Scaffold, KeepsTheFrontsInsertionsLocalAndLeavesNothingBehind) {
   }
 }
 
-// adapt() builds the scaffold from 20k vertices on: on a square with a hole (scaffold points
-// beyond the hole from the previous one are found or skipped, never inserted outside), every
-// scaffold vertex is gone from the mesh, which is valid, keeps its boundary and every vertex in
-// a triangle.
+// adapt() builds the scaffold from 10k vertices on (this mesh has over 20k): on a square with a
+// hole and a boundary layer around it, every scaffold vertex is gone from the mesh, which is
+// valid, keeps its boundary and has every vertex in a triangle.
 TEST(Scaffold, LargeMeshesThroughAdaptKeepNoScaffoldVertex) {
   Domain d = Domain::unit_square();
   BoundaryLoop hole = test::make_loop(test::circle({0.5, 0.5}, 0.2, 64, /*cw=*/true), 5);
