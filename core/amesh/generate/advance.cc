@@ -191,16 +191,7 @@ class Inserter {
     }
     const Index x = tri_.add_vertex(p, mp, h, 0);
     stack_.clear();
-    if (w.kind == WalkResult::kInside) {
-      std::array<Index, 3> out;
-      tri_.split_triangle(w.tri, x, out);
-      for (Index t : out) stack_.push_back({t, 2});
-    } else {
-      std::array<Index, 4> out;
-      int n = 0;
-      tri_.split_edge(w.tri, w.local, x, out, &n);
-      for (int k = 0; k < n; ++k) stack_.push_back({out[k], tri_.vertex_index(out[k], x)});
-    }
+    tri_.split_at(w, x, stack_);
     stats_.flips += reconnect_from(tri_, stack_, 256);
     clear_scaffold_near(x);
     return x;

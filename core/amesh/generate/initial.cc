@@ -167,19 +167,7 @@ Expected<Tri> initial_triangulation(const BoundaryPoints& bp, Context& ctx) {
       return internal_error("initial triangulation: point location failed");
     }
     stack.clear();
-    if (w.kind == WalkResult::kInside) {
-      std::array<Index, 3> out;
-      tri.split_triangle(w.tri, i, out);
-      for (Index t : out) stack.push_back({t, 2});
-    } else {
-      std::array<Index, 4> out;
-      int n = 0;
-      tri.split_edge(w.tri, w.local, i, out, &n);
-      for (int k = 0; k < n; ++k) {
-        const int j = tri.vertex_index(out[k], i);
-        stack.push_back({out[k], j});
-      }
-    }
+    tri.split_at(w, i, stack);
     lawson_euclidean(tri, stack);
     last = tri.vt[i];
   }

@@ -122,6 +122,19 @@ void Tri::split_edge(Index t, int j, Index p, std::array<Index, 4>& out, int* n)
   *n = 4;
 }
 
+void Tri::split_at(const WalkResult& w, Index x, std::vector<std::pair<Index, int>>& stack) {
+  if (w.kind == WalkResult::kInside) {
+    std::array<Index, 3> out;
+    split_triangle(w.tri, x, out);
+    for (Index t : out) stack.push_back({t, 2});
+  } else {
+    std::array<Index, 4> out;
+    int n = 0;
+    split_edge(w.tri, w.local, x, out, &n);
+    for (int k = 0; k < n; ++k) stack.push_back({out[k], vertex_index(out[k], x)});
+  }
+}
+
 bool Tri::flippable(Index t, int j) const {
   const Index u = nbr[t][j];
   if (u == kNone || ref[t][j] >= 0) return false;

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "amesh/geometry/vec2.h"
@@ -94,6 +95,10 @@ class Tri {
   // Splits edge j of t at the new vertex p (strictly inside the edge, not constrained unless
   // split_constrained). Returns the new triangles (2 or 4) in out, count in *n.
   void split_edge(Index t, int j, Index p, std::array<Index, 4>& out, int* n);
+  // Inserts the new vertex x where the walk w found it (kInside: split_triangle; kOnEdge:
+  // split_edge) and appends to `stack` the edges opposite x of the new triangles, in the split's
+  // order: the edges a Lawson reconnection starts from.
+  void split_at(const WalkResult& w, Index x, std::vector<std::pair<Index, int>>& stack);
   // Flips edge j of t (must be interior, unconstrained, the quad strictly convex).
   // Afterwards t = (a, b, d) and the neighbour u = (d, c, a), where t was (a, b, c) with
   // a = v[t][j] and d the vertex of u opposite the edge.

@@ -45,16 +45,7 @@ Index insert(Tri& t, Vec2 p) {
   if (w.kind == gen::WalkResult::kOnEdge && t.constrained(w.tri, w.local)) return kNone;
   const Index x = t.add_vertex(p, Metric2(), {}, 0);
   std::vector<std::pair<Index, int>> stack;
-  if (w.kind == gen::WalkResult::kInside) {
-    std::array<Index, 3> out;
-    t.split_triangle(w.tri, x, out);
-    for (Index k : out) stack.push_back({k, 2});
-  } else {
-    std::array<Index, 4> out;
-    int n = 0;
-    t.split_edge(w.tri, w.local, x, out, &n);
-    for (int k = 0; k < n; ++k) stack.push_back({out[k], t.vertex_index(out[k], x)});
-  }
+  t.split_at(w, x, stack);
   gen::reconnect_from(t, stack, 1 << 20);
   return x;
 }
