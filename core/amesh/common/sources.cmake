@@ -1,1 +1,2 @@
-target_sources(amesh_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/status.cc)
+target_sources(amesh_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/status.cc
+                                  ${CMAKE_CURRENT_LIST_DIR}/huge_pages.cc)

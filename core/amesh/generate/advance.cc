@@ -165,6 +165,8 @@ class Inserter {
   Inserter(Tri& tri, Context& ctx, AdvanceStats& stats) : tri_(tri), ctx_(ctx), stats_(stats) {
     mark_.reserve(tri.v.capacity());
     vstamp_.reserve(tri.xy.capacity());
+    advise_huge_pages(mark_);
+    advise_huge_pages(vstamp_);
   }
 
   // Tries to insert p (walk from start triangle). Returns the new vertex or kNone.
@@ -455,6 +457,8 @@ class PlacedDirections {
   void reserve(std::size_t n) {
     n_.reserve(n);
     d_.reserve(n);
+    advise_huge_pages(n_);
+    advise_huge_pages(d_);
   }
   bool seen_or_add(Index x, Vec2 d, double same) {
     const auto i = static_cast<std::size_t>(x);
@@ -567,6 +571,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   dirs.reserve(tri.xy.capacity());
   std::vector<std::pair<std::int64_t, Index>> born;  // generation and source of each vertex
   born.reserve(tri.xy.capacity());
+  advise_huge_pages(born);
   std::vector<std::pair<Index, Index>> walked_from;  // this generation's (point, source) walked
   std::vector<Index> moved;                          // this generation's merged (moved) points
   while (!front.empty()) {
@@ -852,7 +857,13 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
   // around it only gained vertices since.) The keys of every triangle in a set, as before, sent
   // each of the first scan's insertions to a random line of a table of 16M slots at 1M
   // vertices: a tenth of the run.
-  if (checked && measure_hidden) checked->resize(static_cast<std::size_t>(tri.num_tri_slots()), 0);
+  if (checked && measure_hidden) {
+    if (checked->empty()) {
+      checked->reserve(tri.v.capacity());
+      advise_huge_pages(*checked);
+    }
+    checked->resize(static_cast<std::size_t>(tri.num_tri_slots()), 0);
+  }
   const auto centre_unchecked = [&](Index t) {
     if (!checked) return true;
     std::array<Index, 3> sv = tri.v[t];

@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "amesh/common/huge_pages.h"
 #include "amesh/generate/context.h"
 #include "amesh/generate/triangulation.h"
 
@@ -115,6 +116,9 @@ class KeySet {
   void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
   void rehash(std::size_t slots) {
     std::vector<std::uint64_t> old = std::move(slots_);
+    slots_ = {};
+    slots_.reserve(slots);
+    advise_huge_pages(slots_);  // before assign() writes every slot
     slots_.assign(slots, kEmpty);
     size_ = 0;
     for (std::uint64_t k : old)

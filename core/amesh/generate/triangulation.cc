@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "amesh/common/huge_pages.h"
 #include "amesh/geometry/predicates.h"
 
 namespace amesh::gen {
@@ -17,6 +18,16 @@ void Tri::reserve(std::size_t vertices, std::size_t triangles) {
   nbr.reserve(triangles);
   ref.reserve(triangles);
   alive.reserve(triangles);
+  advise_huge_pages(xy);
+  advise_huge_pages(met);
+  advise_huge_pages(lm);
+  advise_huge_pages(hint);
+  advise_huge_pages(vflag);
+  advise_huge_pages(vt);
+  advise_huge_pages(v);
+  advise_huge_pages(nbr);
+  advise_huge_pages(ref);
+  advise_huge_pages(alive);
 }
 
 Index Tri::add_vertex(Vec2 p, const Metric2& m, LocateHint h, std::uint8_t flags) {
