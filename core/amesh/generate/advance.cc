@@ -877,10 +877,10 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     c = key;
     return true;
   };
-  // The first full scan adds up to two keys per edge (1.5 edges per triangle) to `measured`;
-  // chi: 2.2 per triangle.
+  // The first full scan adds at most one key per interior edge (up to 1.5 per triangle) to
+  // `measured`, and marks those it screens.
   if (measured && since == 0 && measure_hidden)
-    measured->reserve(measured->size() + 5 * static_cast<std::size_t>(tri.num_tri_slots()) / 2);
+    measured->reserve(measured->size() + 3 * static_cast<std::size_t>(tri.num_tri_slots()) / 2);
   if (since > 0) {  // the first pass too is confined to what changed since the earlier scan
     for (Index x = since; x < tri.num_vertices(); ++x) fresh.push_back(x);
   }
@@ -954,7 +954,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
           LocateHint h = tri.hint[a];
           const double l4 = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4);
           // The repair's first screen of this edge would measure the same.
-          if (measured && l4 < kRepairScreen) measured->insert(screened_key(key));
+          if (measured && l4 < kRepairScreen) measured->mark(key);  // screened
           l = std::max(l, l4);
         }
         if (l > kFillSplit) longs.push_back({l, a, b});
@@ -1152,8 +1152,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         // Four points first (two missed a fine zone between them): an edge that far below the
         // threshold there is not measured again. (The fill's measure, when it took one below
         // the screen, is that of these four points.)
-        if (measured && measured->contains(screened_key(edge_key(std::min(a, b), std::max(a, b)))))
-          continue;
+        if (measured && measured->marked(edge_key(std::min(a, b), std::max(a, b)))) continue;
         if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4) < kRepairScreen) continue;
         const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
         if (l > kRepairLong) longs.push_back({l, a, b});

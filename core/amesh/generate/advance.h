@@ -66,22 +66,36 @@ inline std::uint64_t edge_key(Index a, Index b) {
 // a full mix of the key: the keys of a vertex with thousands of edges (a fan) would otherwise
 // all queue behind each other from the same 8 slots. A key is found at, or is absent before,
 // the first empty slot of its sequence (nothing is ever removed). At most 3/4 of the slots used.
+// Keys are below 2^62 (edge keys of vertices below 2^30); each key can carry a mark (bit 62 of
+// its slot), so that a fact about an edge costs no second key.
 class KeySet {
  public:
   // True when `key` was not in the set (it is now).
   bool insert(std::uint64_t key) {
     if (4 * (size_ + 1) > 3 * slots_.size()) grow();
     const std::size_t i = find(key);
-    if (slots_[i] == key) return false;
+    if (slots_[i] != kEmpty) return false;
     slots_[i] = key;
     ++size_;
     return true;
   }
   bool contains(std::uint64_t key) const {
     if (slots_.empty()) return false;
-    return slots_[find(key)] == key;
+    return slots_[find(key)] != kEmpty;
+  }
+  // Marks `key` (inserting it when absent).
+  void mark(std::uint64_t key) {
+    insert(key);
+    slots_[find(key)] |= kMark;
+  }
+  // True when `key` is in the set and marked.
+  bool marked(std::uint64_t key) const {
+    if (slots_.empty()) return false;
+    const std::uint64_t k = slots_[find(key)];
+    return k != kEmpty && (k & kMark) != 0;
   }
   std::size_t size() const { return size_; }
+  std::size_t slots() const { return slots_.size(); }
   // Room for n keys in all without growing (at most 3/4 of the slots used, as insert keeps).
   void reserve(std::size_t n) {
     std::size_t want = 1024;
@@ -91,17 +105,17 @@ class KeySet {
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  static constexpr std::uint64_t kMark = std::uint64_t{1} << 62;
   static constexpr int kLocalProbes = 8;
-  // The slot holding `key`, or the first empty one of its sequence (the table is never full).
+  // The slot holding `key` (marked or not), or the first empty one of its sequence (the table is
+  // never full).
   std::size_t find(std::uint64_t key) const {
     const std::size_t mask = slots_.size() - 1;
-    // (Bit 62 of a screened key shifts out of any table below 2^33 slots: it shares the edge's
-    // slots.)
     const std::uint64_t hi = key >> 32;
     const std::uint64_t lo = (key & 0xffffffffULL) * 0x9E3779B97F4A7C15ULL;
     std::size_t i = static_cast<std::size_t>((hi << 3) + (lo >> 61)) & mask;
     for (int step = 1; step <= kLocalProbes; ++step) {
-      if (slots_[i] == key || slots_[i] == kEmpty) return i;
+      if ((slots_[i] & ~kMark) == key || slots_[i] == kEmpty) return i;
       i = (i + static_cast<std::size_t>(step)) & mask;
     }
     std::uint64_t m = key ^ (key >> 33);  // murmur3's finaliser
@@ -109,7 +123,7 @@ class KeySet {
     m ^= m >> 33;
     i = static_cast<std::size_t>(m) & mask;
     for (std::size_t step = 1;; ++step) {
-      if (slots_[i] == key || slots_[i] == kEmpty) return i;
+      if ((slots_[i] & ~kMark) == key || slots_[i] == kEmpty) return i;
       i = (i + step) & mask;
     }
   }
@@ -121,8 +135,12 @@ class KeySet {
     advise_huge_pages(slots_);  // before assign() writes every slot
     slots_.assign(slots, kEmpty);
     size_ = 0;
-    for (std::uint64_t k : old)
-      if (k != kEmpty) insert(k);
+    for (std::uint64_t k : old) {
+      if (k == kEmpty) continue;
+      const std::size_t i = find(k & ~kMark);
+      slots_[i] = k;
+      ++size_;
+    }
   }
   std::vector<std::uint64_t> slots_;
   std::size_t size_ = 0;
@@ -136,12 +154,10 @@ class KeySet {
 inline constexpr double kFillSplit = 1.7;
 
 // repair_long_edges() splits the edges measured (8-point quadrature) above kRepairLong; an edge
-// whose 4-point measure is below kRepairScreen is not measured at 8 points.
+// whose 4-point measure is below kRepairScreen is not measured at 8 points (the fill marks, in
+// the set of measured edges, those whose 4-point measure it took below kRepairScreen).
 inline constexpr double kRepairLong = 1.9;  // below the report's 2.0, with room for its rounding
 inline constexpr double kRepairScreen = 0.75 * kRepairLong;
-// The key that marks, in a set of measured edges, an edge (key edge_key(min, max)) whose
-// 4-point measure was below kRepairScreen. (Bit 62: vertex indices stay below 2^30.)
-inline std::uint64_t screened_key(std::uint64_t edge) { return edge | (std::uint64_t{1} << 62); }
 
 // The scaffold: interior points spaced several unit lengths apart (the vertices of a mesh of
 // the metric scaled down), inserted before the front starts, so that the triangles ahead of a

@@ -21,11 +21,11 @@ TEST(KeySet, AgreesWithStdSetThroughGrowthAndReserve) {
     std::mt19937_64 rng(7);
     for (int i = 0; i < 20000; ++i) {
       if (reserve && i == 5000) ks.reserve(ks.size() + 40000);
-      // Keys like the generator's: edge keys (two 32-bit indices) and ones with the top bits
-      // set (screened edges, triangle keys); about a third repeat an earlier key.
+      // Keys like the generator's: edge keys (two vertex indices below 2^30), some of vertices
+      // near that bound; about a third repeat an earlier key.
       std::uint64_t k =
           gen::edge_key(static_cast<Index>(rng() % 3000), static_cast<Index>(rng() % 3000));
-      if (rng() % 4 == 0) k |= std::uint64_t{1} << (62 + rng() % 2);
+      if (rng() % 4 == 0) k |= std::uint64_t{1} << (61 - rng() % 2);
       EXPECT_EQ(ks.insert(k), ref.insert(k).second) << i;
       const std::uint64_t q =
           gen::edge_key(static_cast<Index>(rng() % 3000), static_cast<Index>(rng() % 3000));
@@ -36,16 +36,54 @@ TEST(KeySet, AgreesWithStdSetThroughGrowthAndReserve) {
   }
 }
 
+// Marks against a std::set of marked keys: a mark inserts its key, is kept through growths and
+// a reserve, and a marked key is found and refused by insert like any other.
+TEST(KeySet, MarksAreKeptThroughGrowthAndReserveAndOnlyOnTheirKeys) {
+  gen::KeySet ks;
+  std::set<std::uint64_t> keys, marks;
+  std::mt19937_64 rng(11);
+  const auto key = [&] {
+    return gen::edge_key(static_cast<Index>(rng() % 2000), static_cast<Index>(rng() % 2000));
+  };
+  for (int i = 0; i < 30000; ++i) {
+    if (i == 12000) ks.reserve(ks.size() + 50000);
+    const std::uint64_t k = key();
+    switch (rng() % 3) {
+      case 0:
+        EXPECT_EQ(ks.insert(k), keys.insert(k).second) << i;
+        break;
+      case 1:
+        ks.mark(k);
+        keys.insert(k);
+        marks.insert(k);
+        break;
+      default: {
+        const std::uint64_t q = key();
+        EXPECT_EQ(ks.contains(q), keys.count(q) == 1) << i;
+        EXPECT_EQ(ks.marked(q), marks.count(q) == 1) << i;
+      }
+    }
+  }
+  EXPECT_EQ(ks.size(), keys.size());
+  for (std::uint64_t k : keys) {
+    EXPECT_TRUE(ks.contains(k));
+    EXPECT_EQ(ks.marked(k), marks.count(k) == 1);
+    EXPECT_FALSE(ks.insert(k));
+  }
+  gen::KeySet empty;
+  EXPECT_FALSE(empty.marked(5));
+}
+
 TEST(KeySet, ReserveKeepsTheKeysAndNeverShrinks) {
   gen::KeySet ks;
   EXPECT_FALSE(ks.contains(1));
-  for (std::uint64_t k = 0; k < 3000; ++k) ks.insert(k * 0x9e3779b97f4a7c15ULL);
+  for (std::uint64_t k = 0; k < 3000; ++k) ks.insert((k * 0x9e3779b97f4a7c15ULL) >> 2);
   ks.reserve(10);  // smaller than what is there: nothing lost
   ks.reserve(100000);
   EXPECT_EQ(ks.size(), 3000u);
   for (std::uint64_t k = 0; k < 3000; ++k) {
-    EXPECT_TRUE(ks.contains(k * 0x9e3779b97f4a7c15ULL));
-    EXPECT_FALSE(ks.insert(k * 0x9e3779b97f4a7c15ULL));
+    EXPECT_TRUE(ks.contains((k * 0x9e3779b97f4a7c15ULL) >> 2));
+    EXPECT_FALSE(ks.insert((k * 0x9e3779b97f4a7c15ULL) >> 2));
   }
 }
 
