@@ -245,8 +245,22 @@ WalkResult Tri::walk(Index start, Vec2 p, int max_steps, bool go_around) const {
 void Tri::ring(Index x, std::vector<Index>& out) const {
   const Index t0 = vt[x];
   if (t0 == kNone) return;
-  // Rotate clockwise first to find the start of an open fan.
+  // Counter-clockwise from t0: a closed fan (an interior vertex) comes back to t0, and is the
+  // ring, from t0.
+  const std::size_t first = out.size();
   Index t = t0;
+  for (int guard = 0; guard < 1 << 16; ++guard) {
+    out.push_back(t);
+    const int i = vertex_index(t, x);
+    // counter-clockwise neighbour: across edge (v[prev], x), which is edge next3(i)
+    const Index n = nbr[t][next3(i)];
+    if (n == t0) return;
+    if (n == kNone) break;
+    t = n;
+  }
+  // An open fan: from its clockwise end, counter-clockwise to the other.
+  out.resize(first);
+  t = t0;
   Index start = t0;
   for (int guard = 0; guard < 1 << 16; ++guard) {
     const int i = vertex_index(t, x);
@@ -266,7 +280,6 @@ void Tri::ring(Index x, std::vector<Index>& out) const {
   for (int guard = 0; guard < 1 << 16; ++guard) {
     out.push_back(t);
     const int i = vertex_index(t, x);
-    // counter-clockwise neighbour: across edge (v[prev], x), which is edge next3(i)
     const Index n = nbr[t][next3(i)];
     if (n == kNone || n == start) break;
     t = n;
