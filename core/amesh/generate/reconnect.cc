@@ -22,8 +22,13 @@ double incircle_metric(const Metric2& m, Vec2 b, Vec2 c, Vec2 d) {
   // Scaled by the product of the squared diagonals (|c - b|^2 |d - a|^2), which is the same from
   // either side of the edge and after the flip, so the test is exactly antisymmetric under it.
   const double scale = m.length2(c - b) * dd;
-  // rows (b, c, d) relative to a: inside <=> det < 0.
-  return -det * m.sqrt_det() / (scale + 1e-300);
+  // rows (b, c, d) relative to a: inside <=> det < 0. sqrt(det M) only scales the value (its
+  // sign is that of -det): the plain product where it does not cancel, which is all but the
+  // most anisotropic metrics (the compensated one costs two fma calls on a build without FMA,
+  // and this test runs ~20 times per inserted point).
+  const double dm = m.m11() * m.m22() - m.m12() * m.m12();
+  const double sqrt_det_m = dm > 1e-6 * m.m11() * m.m22() ? std::sqrt(dm) : m.sqrt_det();
+  return -det * sqrt_det_m / (scale + 1e-300);
 }
 
 }  // namespace
