@@ -8,6 +8,7 @@
 //   amesh_stress --background 200       # each metric sampled on a 200x200 background mesh
 //   amesh_stress --quads --gradation 1.3
 //   amesh_stress --out DIR              # write the meshes of the flagged cases (.mesh)
+//   amesh_stress --warnings             # and print the generator's warnings for them
 //
 // Domains: the unit square; an L-shape with a random reentrant corner; a channel 1 x w
 // (w in [0.02, 0.1]); the square with 1-3 round holes (radius 0.02-0.15, 24-95 sides). Metrics
@@ -241,7 +242,7 @@ int main(int argc, char** argv) {
   CLI::App app{"amesh stress sweep: random domains and metrics through adapt()"};
   int seeds = 200, first = 0, background = 0;
   std::string kind = "all", out;
-  bool quads = false;
+  bool quads = false, warnings = false;
   double gradation = 0;
   app.add_option("--seeds", seeds, "number of cases")->check(CLI::Range(1, 1000000));
   app.add_option("--first", first, "first seed")->check(CLI::NonNegativeNumber);
@@ -252,6 +253,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quads", quads, "quad-dominant output");
   app.add_option("--gradation", gradation, "AdaptOptions::gradation (0: off)");
   app.add_option("--out", out, "write the flagged cases' meshes here");
+  app.add_flag("--warnings", warnings, "print the generator's warnings for the flagged cases");
   CLI11_PARSE(app, argc, argv);
   int kind_override = -1;
   if (kind != "all") {
@@ -306,6 +308,8 @@ int main(int argc, char** argv) {
         q.alignment.pct_within_10deg);
     if (quads) std::printf(" quads %zu non-convex %d", r->mesh.quad.size(), nonconvex);
     std::printf(" %.3f s%s\n", s, bad ? "  <<<" : "");
+    if (bad && warnings)
+      for (const std::string& w : r->warnings) std::printf("    %s\n", w.c_str());
     if (bad && !out.empty()) {
       const std::string path =
           (std::filesystem::path(out) / ("seed" + std::to_string(seed) + ".mesh")).string();

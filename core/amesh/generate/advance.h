@@ -95,7 +95,6 @@ class KeySet {
     return k != kEmpty && (k & kMark) != 0;
   }
   std::size_t size() const { return size_; }
-  std::size_t slots() const { return slots_.size(); }
   // Room for n keys in all without growing (at most 3/4 of the slots used, as insert keeps).
   void reserve(std::size_t n) {
     std::size_t want = 1024;
