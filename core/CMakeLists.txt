@@ -7,6 +7,10 @@ target_include_directories(amesh_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(amesh_core PUBLIC Eigen3::Eigen PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
 amesh_warnings(amesh_core)
+# The core never reads errno after a math call: without this, every sqrt is followed by a test
+# and a call into libm for a negative argument (3% of adapt()'s instructions on chi). Results
+# are bit-identical.
+target_compile_options(amesh_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 
 # Each concept lists its own sources.
 include(amesh/common/sources.cmake)
