@@ -1191,6 +1191,20 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         x = ins.try_insert(pa + d * (sh ? s : f), t, tri.hint[e.a], 0.35, 0.25);
         if (x != kNone) break;
       }
+      // A fine zone at a wall, under a row of wall vertices: the points above all fall too close
+      // to the wall or to one of them. A third of the measure from either end, with the halved
+      // limits, where both parts of the edge are then short (else a flip may do better).
+      for (double f : {1.0 / 3.0, 2.0 / 3.0}) {
+        if (x != kNone || !exhaustive) break;
+        LocateHint h = tri.hint[e.a];
+        const Vec2 pb = tri.xy[e.b];
+        const Vec2 p = pa + d * edge_length_split(ctx.field(), pa, pb, h, f, 8);
+        LocateHint ha = tri.hint[e.a];
+        if (edge_length(ctx.field(), pa, p, ha, 8) > kRepairLong) continue;
+        LocateHint hb = tri.hint[e.b];
+        if (edge_length(ctx.field(), p, pb, hb, 8) > kRepairLong) continue;
+        x = ins.try_insert(p, t, tri.hint[e.a], 0.175, 0.125);
+      }
       if (x != kNone) {
         fresh.push_back(x);
         ++round_added;

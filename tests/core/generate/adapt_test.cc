@@ -542,6 +542,48 @@ TEST(Adapt, CurvedShockTighterThanItsCurvatureAllowsKeepsEdgesBelowTwo) {
   EXPECT_TRUE(r->warnings.empty()) << r->warnings.front();
 }
 
+// Circular shocks (normal size 1.1e-4 or 2e-4 in a Gaussian core of half-width 0.01 or 0.02,
+// 0.08 along and elsewhere) through the point (0.4, 0) of the square's bottom wall, meeting it
+// at 10-60 degrees (radius 0.3 or 0.6). Next to the wall the rows of such a core run nearly
+// along the wall, and the report's repair found the splits of an edge from a wall vertex into
+// the core refused: its field midpoint lay too close to the wall or to a wall vertex. A third of
+// the edge's measure from either end, with half the limits, where both parts are then short:
+// 21 of these 32 meshes kept an edge above 2 (up to 4.4) before, 10 now (7 with the same
+// tensors assembled in another order: which meshes keep one moves with the last bits of the
+// metric). The rest are edges that cut the square's corner or run along the wall inside the
+// core, which no split point clears.
+TEST(Adapt, CurvedShocksMeetingAWallKeepFewEdgesAboveTwo) {
+  int runs = 0, long_edges = 0;
+  double worst = 0;
+  for (double radius : {0.3, 0.6})
+    for (double deg : {100.0, 115.0, 130.0, 150.0})
+      for (double hn : {1.1e-4, 2e-4})
+        for (double w : {0.01, 0.02}) {
+          const double phi = deg * kPi / 180, hmax = 0.08;
+          const Vec2 o{0.4 + radius * std::cos(phi), radius * std::sin(phi)};
+          auto f = std::make_shared<test::FnField>([=](Vec2 p) {
+            const Vec2 q = p - o;
+            const double r = std::max(1e-12, norm(q)), d = (r - radius) / w;
+            const double h = hn + (hmax - hn) * (1 - std::exp(-d * d));
+            const Vec2 n = q * (1 / r), t{-n.y, n.x};
+            return Metric2::from_sym(Sym2{n.x * n.x / (h * h) + t.x * t.x / (hmax * hmax),
+                                          n.x * n.y / (h * h) + t.x * t.y / (hmax * hmax),
+                                          n.y * n.y / (h * h) + t.y * t.y / (hmax * hmax)});
+          });
+          auto r = adapt({Domain::unit_square(), f}, AdaptOptions{});
+          ASSERT_TRUE(r.has_value()) << r.status().to_string();
+          EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
+          if (r->report.edge_length.max > 2.0) ++long_edges;
+          worst = std::max(worst, r->report.edge_length.max);
+          ++runs;
+        }
+  ::testing::Test::RecordProperty("long_edge_meshes", std::to_string(long_edges));
+  ::testing::Test::RecordProperty("worst", std::to_string(worst));
+  EXPECT_EQ(runs, 32);
+  EXPECT_LE(long_edges, 13);
+  EXPECT_LE(worst, 5.0);
+}
+
 // chi on the L-shape: the reentrant corner cuts both fronts. Observed: 4474 vertices, max
 // 1.92 (2.27 before the last-resort flips), 4.3% of angles above 120 degrees.
 TEST(Adapt, ChiOnTheLShapeKeepsEdgesBelowTwo) {
