@@ -546,13 +546,11 @@ TEST(Adapt, CurvedShockTighterThanItsCurvatureAllowsKeepsEdgesBelowTwo) {
 // 0.08 along and elsewhere) through the point (0.4, 0) of the square's bottom wall, meeting it
 // at 10-60 degrees (radius 0.3 or 0.6). Next to the wall the rows of such a core run nearly
 // along the wall, and the report's repair found the splits of an edge from a wall vertex into
-// the core refused: its field midpoint lay too close to the wall or to a wall vertex. A third of
-// the edge's measure from either end, with half the limits, where both parts are then short:
-// 21 of these 32 meshes kept an edge above 2 (up to 4.4) before, 10 now (7 with the same
-// tensors assembled in another order: which meshes keep one moves with the last bits of the
-// metric). The rest are edges that cut the square's corner or run along the wall inside the
-// core, which no split point clears.
-TEST(Adapt, CurvedShocksMeetingAWallKeepFewEdgesAboveTwo) {
+// the core refused: its field midpoint lay too close to the wall or to a wall vertex. Last, a
+// third of the edge's measure from either end with half the limits, then its middle and thirds
+// with a quarter of them, where both parts are then short: 21 of these 32 meshes kept an edge
+// above 2 (up to 4.4) before, 10 with the half limits only (up to 4.1), none now (max 1.997).
+TEST(Adapt, CurvedShocksMeetingAWallKeepEdgesBelowTwo) {
   int runs = 0, long_edges = 0;
   double worst = 0;
   for (double radius : {0.3, 0.6})
@@ -580,8 +578,8 @@ TEST(Adapt, CurvedShocksMeetingAWallKeepFewEdgesAboveTwo) {
   ::testing::Test::RecordProperty("long_edge_meshes", std::to_string(long_edges));
   ::testing::Test::RecordProperty("worst", std::to_string(worst));
   EXPECT_EQ(runs, 32);
-  EXPECT_LE(long_edges, 13);
-  EXPECT_LE(worst, 5.0);
+  EXPECT_LE(long_edges, 2);
+  EXPECT_LE(worst, 2.5);
 }
 
 // chi on the L-shape: the reentrant corner cuts both fronts. Observed: 4474 vertices, max
