@@ -1195,19 +1195,30 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
       // to the wall or to one of them. A third of the measure from either end with half the
       // limits, then the middle and the thirds with a quarter of them (an edge above 2 is the
       // worse defect), where both parts of the edge are then short (else a flip may do better).
-      for (double shrink : {0.5, 0.25})
-        for (double f : {0.5, 1.0 / 3.0, 2.0 / 3.0}) {
-          if (x != kNone || !exhaustive) break;
-          if (shrink == 0.5 && f == 0.5) continue;
-          LocateHint h = tri.hint[e.a];
-          const Vec2 pb = tri.xy[e.b];
+      if (x == kNone && exhaustive) {
+        struct Split {
+          Vec2 p;
+          bool short_parts;
+        };
+        const Vec2 pb = tri.xy[e.b];
+        const auto split = [&](double f) {
+          LocateHint h = tri.hint[e.a], ha = tri.hint[e.a], hb = tri.hint[e.b];
           const Vec2 p = pa + d * edge_length_split(ctx.field(), pa, pb, h, f, 8);
-          LocateHint ha = tri.hint[e.a];
-          if (edge_length(ctx.field(), pa, p, ha, 8) > kRepairLong) continue;
-          LocateHint hb = tri.hint[e.b];
-          if (edge_length(ctx.field(), p, pb, hb, 8) > kRepairLong) continue;
-          x = ins.try_insert(p, t, tri.hint[e.a], 0.35 * shrink, 0.25 * shrink);
+          return Split{p, edge_length(ctx.field(), pa, p, ha, 8) <= kRepairLong &&
+                              edge_length(ctx.field(), p, pb, hb, 8) <= kRepairLong};
+        };
+        const Split third = split(1.0 / 3.0), two_thirds = split(2.0 / 3.0), middle = split(0.5);
+        const std::pair<const Split*, double> tries[] = {{&third, 0.5},
+                                                         {&two_thirds, 0.5},
+                                                         {&middle, 0.25},
+                                                         {&third, 0.25},
+                                                         {&two_thirds, 0.25}};
+        for (const auto& [sp, shrink] : tries) {
+          if (x != kNone) break;
+          if (sp->short_parts)
+            x = ins.try_insert(sp->p, t, tri.hint[e.a], 0.35 * shrink, 0.25 * shrink);
         }
+      }
       if (x != kNone) {
         fresh.push_back(x);
         ++round_added;

@@ -85,8 +85,10 @@ class KeySet {
   }
   // Marks `key` (inserting it when absent).
   void mark(std::uint64_t key) {
-    insert(key);
-    slots_[find(key)] |= kMark;
+    if (4 * (size_ + 1) > 3 * slots_.size()) grow();
+    const std::size_t i = find(key);
+    if (slots_[i] == kEmpty) ++size_;
+    slots_[i] = key | kMark;
   }
   // True when `key` is in the set and marked.
   bool marked(std::uint64_t key) const {

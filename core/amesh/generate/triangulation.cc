@@ -245,23 +245,26 @@ WalkResult Tri::walk(Index start, Vec2 p, int max_steps, bool go_around) const {
 void Tri::ring(Index x, std::vector<Index>& out) const {
   const Index t0 = vt[x];
   if (t0 == kNone) return;
-  // Counter-clockwise from t0: a closed fan (an interior vertex) comes back to t0, and is the
-  // ring, from t0.
+  // Appends the triangles counter-clockwise from `from`; true when the fan closed back on it.
+  const auto collect = [&](Index from) {
+    Index t = from;
+    for (int guard = 0; guard < 1 << 16; ++guard) {
+      out.push_back(t);
+      const int i = vertex_index(t, x);
+      // counter-clockwise neighbour: across edge (v[prev], x), which is edge next3(i)
+      const Index n = nbr[t][next3(i)];
+      if (n == from) return true;
+      if (n == kNone) return false;
+      t = n;
+    }
+    return false;
+  };
+  // A closed fan (an interior vertex) is the ring from t0.
   const std::size_t first = out.size();
-  Index t = t0;
-  for (int guard = 0; guard < 1 << 16; ++guard) {
-    out.push_back(t);
-    const int i = vertex_index(t, x);
-    // counter-clockwise neighbour: across edge (v[prev], x), which is edge next3(i)
-    const Index n = nbr[t][next3(i)];
-    if (n == t0) return;
-    if (n == kNone) break;
-    t = n;
-  }
+  if (collect(t0)) return;
   // An open fan: from its clockwise end, counter-clockwise to the other.
   out.resize(first);
-  t = t0;
-  Index start = t0;
+  Index t = t0, start = t0;
   for (int guard = 0; guard < 1 << 16; ++guard) {
     const int i = vertex_index(t, x);
     // clockwise neighbour around x: across the edge (x, v[next]) which is edge prev3(i)
@@ -270,20 +273,10 @@ void Tri::ring(Index x, std::vector<Index>& out) const {
       start = t;
       break;
     }
-    if (n == t0) {
-      start = t0;
-      break;
-    }
+    if (n == t0) break;
     t = n;
   }
-  t = start;
-  for (int guard = 0; guard < 1 << 16; ++guard) {
-    out.push_back(t);
-    const int i = vertex_index(t, x);
-    const Index n = nbr[t][next3(i)];
-    if (n == kNone || n == start) break;
-    t = n;
-  }
+  collect(start);
 }
 
 bool Tri::remove_vertex(Index x, std::vector<Index>& changed) {
