@@ -200,25 +200,30 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
     AMESH_RETURN_IF_ERROR(build_scaffold(input, options, ctx, tri, stats));
     clock.lap("scaffold");
   }
-  // Edges measured along the field already (the placements' walks, the fill's quadratures).
+  // Edges measured along the field already (the placements' walks, the fill's quadratures):
+  // about 3 per vertex, room reserved at once (its doublings faulted in 64 MB at 1M vertices).
   gen::KeySet measured;
-  AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, nullptr, &measured));
-  // The scaffold's vertices keep their slots (isolated, flagged kVBox) until the mesh is made.
-  if (stats.scaffold_inserted > 0) gen::remove_scaffold(tri, ctx, stats);
-  clock.lap("insert");
-  // Where fronts met, or a fine zone lies inside coarse triangles, split the long edges and
-  // advance again from the new points (a few rounds).
-  std::vector<Index> seeds;
-  Index scanned = 0;  // vertices below this were there when the previous round scanned
-  std::vector<std::uint64_t> centres;  // the triangles whose centroid the fill checked
-  for (int round = 0; round < 4; ++round) {
-    seeds.clear();
-    const Index nv = tri.num_vertices();
-    AMESH_RETURN_IF_ERROR(
-        gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured, scanned, &centres));
-    scanned = nv;
-    if (seeds.empty() || round == 3) break;
-    AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds, &measured));
+  measured.reserve(3 * tri.xy.capacity());
+  {  // the front's scratch and the fill's checked triangles: freed before the reconnection
+    gen::AdvanceScratch scratch;
+    AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, nullptr, &measured, &scratch));
+    // The scaffold's vertices keep their slots (isolated, flagged kVBox) until the mesh is made.
+    if (stats.scaffold_inserted > 0) gen::remove_scaffold(tri, ctx, stats);
+    clock.lap("insert");
+    // Where fronts met, or a fine zone lies inside coarse triangles, split the long edges and
+    // advance again from the new points (a few rounds).
+    std::vector<Index> seeds;
+    Index scanned = 0;  // vertices below this were there when the previous round scanned
+    std::vector<std::uint64_t> centres;  // the triangles whose centroid the fill checked
+    for (int round = 0; round < 4; ++round) {
+      seeds.clear();
+      const Index nv = tri.num_vertices();
+      AMESH_RETURN_IF_ERROR(
+          gen::fill_long_edges(tri, ctx, stats, &seeds, round < 2, &measured, scanned, &centres));
+      scanned = nv;
+      if (seeds.empty() || round == 3) break;
+      AMESH_RETURN_IF_ERROR(gen::advance_front(tri, ctx, stats, &seeds, &measured, &scratch));
+    }
   }
   clock.lap("fill");
   ctx.progress("reconnect", 0.0, tri.num_vertices());

@@ -449,34 +449,6 @@ void collect_front(const Tri& tri, const std::vector<Index>& fresh, KeySet& used
   }
 }
 
-// The directions already placed from each vertex (up to two; more are not remembered).
-class PlacedDirections {
- public:
-  // False when a direction within `same` (cosine) of d was placed from x before; otherwise
-  // remembers d and returns true.
-  void reserve(std::size_t n) {
-    n_.reserve(n);
-    d_.reserve(n);
-    advise_huge_pages(n_);
-    advise_huge_pages(d_);
-  }
-  bool seen_or_add(Index x, Vec2 d, double same) {
-    const auto i = static_cast<std::size_t>(x);
-    if (i >= n_.size()) {
-      n_.resize(i + 1 + i / 2, 0);
-      d_.resize(n_.size());
-    }
-    for (int k = 0; k < n_[i]; ++k)
-      if (dot(d_[i][static_cast<std::size_t>(k)], d) > same) return false;
-    if (n_[i] < 2) d_[i][n_[i]++] = d;
-    return true;
-  }
-
- private:
-  std::vector<std::uint8_t> n_;
-  std::vector<std::array<Vec2, 2>> d_;
-};
-
 // The pending front by level of the step it asks for: the metric size along the edge's normal
 // (the finer of its two vertices), in 1/kLevelsPerOctave octaves. Each generation advances the
 // finest level present, so a front that has entered a fine zone crosses it before a coarser
@@ -537,10 +509,16 @@ class FrontQueue {
 }  // namespace
 
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vector<Index>* seeds,
-                     KeySet* walked) {
+                     KeySet* walked, AdvanceScratch* scratch) {
   const AdaptOptions& opt = ctx.options();
   const bool ap = opt.placement == Placement::kAdvancingPoint;
+  AdvanceScratch own;
+  AdvanceScratch& per_vertex = scratch ? *scratch : own;
+  per_vertex.begin_call(tri.xy.capacity());
+  // The edges ever in the front: ~1.8 per vertex the front inserts (room reserved at once: its
+  // doublings faulted in 64 MB at 1M vertices).
   KeySet used;
+  if (!seeds) used.reserve(2 * (tri.xy.capacity() - static_cast<std::size_t>(tri.num_vertices())));
   std::vector<FrontEdge> front, next_front;
   std::vector<Index> ring;
   TriMarks done;
@@ -567,11 +545,6 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   };
   std::vector<Request> requests;
   std::vector<Index> fresh;
-  PlacedDirections dirs;
-  dirs.reserve(tri.xy.capacity());
-  std::vector<std::pair<std::int64_t, Index>> born;  // generation and source of each vertex
-  born.reserve(tri.xy.capacity());
-  advise_huge_pages(born);
   std::vector<std::pair<Index, Index>> walked_from;  // this generation's (point, source) walked
   std::vector<Index> moved;                          // this generation's merged (moved) points
   while (!front.empty()) {
@@ -642,7 +615,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
           // The two front edges at a vertex are often at different levels, so in different
           // generations: a second placement in a direction already taken from this vertex
           // would land on the point the first made (or be refused as the first was).
-          if (!dirs.seen_or_add(src, opt.aligned ? d0 : nn, opt.aligned ? 0.999 : kSameNormal))
+          if (!per_vertex.seen_or_add(src, opt.aligned ? d0 : nn,
+                                      opt.aligned ? 0.999 : kSameNormal))
             continue;
           LocateHint h = tri.hint[src];
           Placement1 pl = place_point(ctx, tri.xy[src], tri.met[src], tri.lm[src], h,
@@ -706,17 +680,14 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       if (x != kNone) {
         fresh.push_back(x);
         ++stats.inserted;
-        if (static_cast<std::size_t>(x) >= born.size()) born.resize(x + x / 8 + 16, {-1, kNone});
-        born[static_cast<std::size_t>(x)] = {stats.generations, c.source};
+        per_vertex.set_born(x, stats.generations, c.source);
         if (walked && c.walked) walked_from.push_back({x, c.source});
       } else if (c.source != kNone) {
         // Too close to a point of this generation from another vertex: both become their
         // midpoint, whichever came first (so mirror images of a symmetric input are merged
         // alike, not decided by the order of the vertex numbers).
         const Index y = ins.last_near();
-        if (y != kNone && static_cast<std::size_t>(y) < born.size() &&
-            born[static_cast<std::size_t>(y)].first == stats.generations &&
-            born[static_cast<std::size_t>(y)].second != c.source) {
+        if (y != kNone && per_vertex.born_elsewhere(y, stats.generations, c.source)) {
           if (ins.try_move(y, (tri.xy[y] + c.p) * 0.5)) {
             ++stats.merged;
             moved.push_back(y);

@@ -7,8 +7,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -43,13 +47,72 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
                        LocateHint& hint, Vec2 n, double target, bool aligned);
 
+// Per-vertex scratch of advance_front(), kept from one call to the next: the fill's seeded calls
+// at 1M vertices each cleared ~70 MB of fresh pages for it (their first new vertex is numbered
+// ~1M). What a call finds here from an earlier one does not count: directions belong to the
+// call that placed them, and generations are numbered across calls.
+class AdvanceScratch {
+ public:
+  // A new call: the directions placed before are forgotten.
+  void begin_call(std::size_t capacity) {
+    if (tag_.capacity() < capacity) {
+      tag_.reserve(capacity);
+      d_.reserve(capacity);
+      born_.reserve(capacity);
+      advise_huge_pages(tag_);
+      advise_huge_pages(d_);
+      advise_huge_pages(born_);
+    }
+    ++call_;
+  }
+  // False when a direction within `same` (cosine) of d was placed from x in this call;
+  // otherwise remembers d (up to two directions per vertex) and returns true.
+  bool seen_or_add(Index x, Vec2 d, double same) {
+    const auto i = static_cast<std::size_t>(x);
+    if (i >= tag_.size()) {
+      tag_.resize(i + 1 + i / 2, 0);
+      d_.resize(tag_.size());
+    }
+    std::uint32_t n = tag_[i] >> 2 == call_ ? tag_[i] & 3 : 0;
+    for (std::uint32_t k = 0; k < n; ++k)
+      if (dot(d_[i][k], d) > same) return false;
+    if (n < 2) d_[i][n++] = d;
+    tag_[i] = call_ << 2 | n;
+    return true;
+  }
+  // The generation that inserted x (its low 32 bits) and the vertex it was placed from.
+  void set_born(Index x, std::int64_t generation, Index source) {
+    const auto i = static_cast<std::size_t>(x);
+    if (i >= born_.size()) born_.resize(i + i / 8 + 16, Born{});
+    born_[i] = {static_cast<std::uint32_t>(generation), source};
+  }
+  // True when x was inserted in `generation` from another source than `source`.
+  bool born_elsewhere(Index x, std::int64_t generation, Index source) const {
+    const auto i = static_cast<std::size_t>(x);
+    return i < born_.size() && born_[i].source != kNone &&
+           born_[i].generation == static_cast<std::uint32_t>(generation) &&
+           born_[i].source != source;
+  }
+
+ private:
+  struct Born {
+    std::uint32_t generation = 0;
+    Index source = kNone;
+  };
+  std::uint32_t call_ = 0;          // below 2^30 calls
+  std::vector<std::uint32_t> tag_;  // call << 2 | directions placed in that call
+  std::vector<std::array<Vec2, 2>> d_;
+  std::vector<Born> born_;
+};
+
 class KeySet;
 // Advances from the boundary edges, or (seeds given) from the active edges around those vertices.
 // `walked` (optional) receives the keys of the edges (source, point) whose metric length the
 // placement's walk measured (points not merged nor moved), so that the fill does not measure
-// them again.
+// them again. `scratch` (optional) is kept by the caller across calls.
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats,
-                     const std::vector<Index>* seeds = nullptr, KeySet* walked = nullptr);
+                     const std::vector<Index>* seeds = nullptr, KeySet* walked = nullptr,
+                     AdvanceScratch* scratch = nullptr);
 // Key of the directed edge a -> b (use (min, max) for an undirected one).
 inline std::uint64_t edge_key(Index a, Index b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
@@ -66,33 +129,36 @@ inline std::uint64_t edge_key(Index a, Index b) {
 // a full mix of the key: the keys of a vertex with thousands of edges (a fan) would otherwise
 // all queue behind each other from the same 8 slots. A key is found at, or is absent before,
 // the first empty slot of its sequence (nothing is ever removed). At most 3/4 of the slots used.
-// Keys are below 2^62 (edge keys of vertices below 2^30); each key can carry a mark (bit 62 of
-// its slot), so that a fact about an edge costs no second key.
+// Keys are below 2^62 - 1 (edge keys of vertices below 2^30); each key can carry a mark (bit 62
+// of its slot), so that a fact about an edge costs no second key. A slot holds its key plus one
+// (0: empty), so that a table comes zeroed from calloc: a large one as untouched pages from the
+// kernel, with no pass over it before use, and with no page touched for the vertices that never
+// come (a reserve ahead of the mesh costs address space only).
 class KeySet {
  public:
   // True when `key` was not in the set (it is now).
   bool insert(std::uint64_t key) {
-    if (4 * (size_ + 1) > 3 * slots_.size()) grow();
+    if (4 * (size_ + 1) > 3 * n_) grow();
     const std::size_t i = find(key);
     if (slots_[i] != kEmpty) return false;
-    slots_[i] = key;
+    slots_[i] = key + 1;
     ++size_;
     return true;
   }
   bool contains(std::uint64_t key) const {
-    if (slots_.empty()) return false;
+    if (n_ == 0) return false;
     return slots_[find(key)] != kEmpty;
   }
   // Marks `key` (inserting it when absent).
   void mark(std::uint64_t key) {
-    if (4 * (size_ + 1) > 3 * slots_.size()) grow();
+    if (4 * (size_ + 1) > 3 * n_) grow();
     const std::size_t i = find(key);
     if (slots_[i] == kEmpty) ++size_;
-    slots_[i] = key | kMark;
+    slots_[i] = (key + 1) | kMark;
   }
   // True when `key` is in the set and marked.
   bool marked(std::uint64_t key) const {
-    if (slots_.empty()) return false;
+    if (n_ == 0) return false;
     const std::uint64_t k = slots_[find(key)];
     return k != kEmpty && (k & kMark) != 0;
   }
@@ -101,22 +167,26 @@ class KeySet {
   void reserve(std::size_t n) {
     std::size_t want = 1024;
     while (3 * want < 4 * n) want *= 2;
-    if (want > slots_.size()) rehash(want);
+    if (want > n_) rehash(want);
   }
 
  private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  static constexpr std::uint64_t kEmpty = 0;
   static constexpr std::uint64_t kMark = std::uint64_t{1} << 62;
   static constexpr int kLocalProbes = 8;
+  struct Free {
+    void operator()(std::uint64_t* p) const { std::free(p); }
+  };
   // The slot holding `key` (marked or not), or the first empty one of its sequence (the table is
   // never full).
   std::size_t find(std::uint64_t key) const {
-    const std::size_t mask = slots_.size() - 1;
+    const std::size_t mask = n_ - 1;
+    const std::uint64_t stored = key + 1;
     const std::uint64_t hi = key >> 32;
     const std::uint64_t lo = (key & 0xffffffffULL) * 0x9E3779B97F4A7C15ULL;
     std::size_t i = static_cast<std::size_t>((hi << 3) + (lo >> 61)) & mask;
     for (int step = 1; step <= kLocalProbes; ++step) {
-      if ((slots_[i] & ~kMark) == key || slots_[i] == kEmpty) return i;
+      if ((slots_[i] & ~kMark) == stored || slots_[i] == kEmpty) return i;
       i = (i + static_cast<std::size_t>(step)) & mask;
     }
     std::uint64_t m = key ^ (key >> 33);  // murmur3's finaliser
@@ -124,26 +194,29 @@ class KeySet {
     m ^= m >> 33;
     i = static_cast<std::size_t>(m) & mask;
     for (std::size_t step = 1;; ++step) {
-      if ((slots_[i] & ~kMark) == key || slots_[i] == kEmpty) return i;
+      if ((slots_[i] & ~kMark) == stored || slots_[i] == kEmpty) return i;
       i = (i + step) & mask;
     }
   }
-  void grow() { rehash(slots_.empty() ? 1024 : 2 * slots_.size()); }
+  void grow() { rehash(n_ == 0 ? 1024 : 2 * n_); }
   void rehash(std::size_t slots) {
-    std::vector<std::uint64_t> old = std::move(slots_);
-    slots_ = {};
-    slots_.reserve(slots);
-    advise_huge_pages(slots_);  // before assign() writes every slot
-    slots_.assign(slots, kEmpty);
+    std::unique_ptr<std::uint64_t[], Free> old = std::move(slots_);
+    const std::size_t old_n = n_;
+    auto* fresh = static_cast<std::uint64_t*>(std::calloc(slots, sizeof(std::uint64_t)));
+    if (fresh == nullptr) throw std::bad_alloc();
+    slots_.reset(fresh);
+    n_ = slots;
+    advise_huge_pages(fresh, slots * sizeof(std::uint64_t));  // before the slots are written
     size_ = 0;
-    for (std::uint64_t k : old) {
+    for (std::size_t j = 0; j < old_n; ++j) {
+      const std::uint64_t k = old[j];
       if (k == kEmpty) continue;
-      const std::size_t i = find(k & ~kMark);
-      slots_[i] = k;
+      slots_[find((k & ~kMark) - 1)] = k;
       ++size_;
     }
   }
-  std::vector<std::uint64_t> slots_;
+  std::unique_ptr<std::uint64_t[], Free> slots_;
+  std::size_t n_ = 0;  // slots (a power of two, or 0)
   std::size_t size_ = 0;
 };
 
