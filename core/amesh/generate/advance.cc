@@ -5,6 +5,7 @@
 
 #include "amesh/generate/reconnect.h"
 #include "amesh/geometry/predicates.h"
+#include "amesh/metric/sym2_spectral.h"
 
 #include <climits>
 
@@ -39,7 +40,7 @@ bool triangle_large(const Tri& tri, Index t) {
 
 Vec2 choose_direction(const Metric2& m, Vec2 n, bool aligned) {
   if (!aligned) return n;
-  const SymEigen e = m.eigen();
+  const SymEigen e = sym_eigenvectors(m.sym());  // (no angle needed)
   if (e.lambda2 > 0 && e.lambda1 < kIsoRatio * kIsoRatio * e.lambda2) return n;
   // The metric cosine of an eigenvector v_i (lambda_i) with n is sqrt(lambda_i) (v_i . n) /
   // |n|_M: the candidate +-v_i nearest n is the larger sqrt(lambda_i) |v_i . n|, with its sign.
@@ -142,14 +143,7 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_l
   Placement1 r;
   bool shortened = false;
   hint = at_source;
-  // The walk depends only on these inputs (and the field): a repeat is answered from the memo
-  // (the hint is then left at the source; callers do not use it after the placement).
-  const WalkMemo::Key key{s, d, tmax, target, at_source.triangle};
-  double ts = 0;
-  if (!ctx.walk_memo().find(key, &ts, &shortened)) {
-    ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
-    ctx.walk_memo().put(key, ts, shortened);
-  }
+  const double ts = step_for_length(ctx, s, d, tmax, target, hint, &shortened);
   r.p = s + d * ts;
   r.dir = d;
   r.shortened = shortened;

@@ -34,8 +34,7 @@ struct AdvanceStats {
 
 // Candidate placement from start point s with inward normal n at metric target length.
 // Exposed for tests: returns the candidate, the direction used and whether the step was
-// shortened by the quadrature check. A walk already done in this context with the same inputs
-// is answered from ctx.walk_memo(); `hint` is scratch (meaningless afterwards).
+// shortened by the quadrature check. `hint` is scratch (meaningless afterwards).
 struct Placement1 {
   Vec2 p;
   Vec2 dir;

@@ -4,7 +4,6 @@
 // the options, cancellation and progress.
 #pragma once
 
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -15,65 +14,6 @@
 #include "amesh/metric/metric_field.h"
 
 namespace amesh::gen {
-
-// Results of metric-length walks along rays, by their exact inputs (bit patterns): the
-// generator places a point from the same vertex in the same direction again (requests of one
-// vertex whose normals snap to the same eigenvector, and the next generation's requests), and
-// the walk, a pure function of these inputs, would measure the same again. Direct-mapped, so
-// bounded in memory; a miss just walks.
-class WalkMemo {
- public:
-  struct Key {
-    Vec2 s, d;
-    double tmax, target;
-    std::int32_t hint;
-  };
-  bool find(const Key& k, double* t, bool* reached) const {
-    if (slots_.empty()) return false;
-    const Entry& e = slots_[slot(k)];
-    if (!e.used || !same(e.key, k)) return false;
-    *t = e.t;
-    *reached = e.reached;
-    return true;
-  }
-  void put(const Key& k, double t, bool reached) {
-    if (slots_.size() < kMaxSlots && ++puts_ > slots_.size()) grow();
-    slots_[slot(k)] = {k, t, reached, true};
-  }
-
- private:
-  // Grows with use (small meshes allocate little), up to 64k slots (4.7 MB).
-  static constexpr std::size_t kMaxSlots = std::size_t{1} << 16;
-  void grow() {
-    std::vector<Entry> old = std::move(slots_);
-    slots_.assign(old.empty() ? 1024 : 2 * old.size(), Entry{});
-    for (const Entry& e : old)
-      if (e.used) slots_[slot(e.key)] = e;
-  }
-  struct Entry {
-    Key key{};
-    double t = 0;
-    bool reached = false, used = false;
-  };
-  static std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
-  static bool same(const Key& a, const Key& b) {
-    return bits(a.s.x) == bits(b.s.x) && bits(a.s.y) == bits(b.s.y) && bits(a.d.x) == bits(b.d.x) &&
-           bits(a.d.y) == bits(b.d.y) && bits(a.tmax) == bits(b.tmax) &&
-           bits(a.target) == bits(b.target) && a.hint == b.hint;
-  }
-  std::size_t slot(const Key& k) const {
-    std::uint64_t h = bits(k.s.x) * 0x9E3779B97F4A7C15ULL;
-    h ^= bits(k.s.y) + 0x632BE59BD9B4E019ULL + (h << 6) + (h >> 2);
-    h ^= bits(k.d.x) * 0xff51afd7ed558ccdULL;
-    h ^= bits(k.d.y) * 0xc4ceb9fe1a85ec53ULL;
-    h ^= h >> 33;
-    h *= 0xff51afd7ed558ccdULL;
-    h ^= h >> 33;
-    return static_cast<std::size_t>(h) & (slots_.size() - 1);
-  }
-  std::vector<Entry> slots_;
-  std::size_t puts_ = 0;
-};
 
 class Context {
  public:
@@ -107,8 +47,6 @@ class Context {
     return bad_metric_;
   }
   const MetricField& field() const { return field_; }
-  // Scratch of place_point() (see WalkMemo).
-  WalkMemo& walk_memo() { return walk_memo_; }
   const AdaptOptions& options() const { return options_; }
 
   // Polls the cancellation predicate at most every `stride` calls; true = stop.
@@ -133,7 +71,6 @@ class Context {
   bool cancelled_ = false;
   mutable bool bad_metric_ = false;
   mutable Vec2 bad_at_{0, 0};
-  WalkMemo walk_memo_;
 };
 
 }  // namespace amesh::gen

@@ -10,24 +10,10 @@
 namespace amesh {
 
 SymEigen eigen_sym(const Sym2& s) {
-  // Angle-free: eigenvalues and the projector on v1 (sym2_spectral.h), v1 from the projector's
+  // Angle-free (sym2_spectral.h): eigenvalues and the projector on v1, v1 from the projector's
   // dominant column; one atan2 for phi, no sin/cos/hypot.
-  const SymSpectral sp = sym_spectral(s);
-  SymEigen r;
-  r.lambda1 = sp.l1;
-  r.lambda2 = sp.l2;
-  if (sp.p11 >= sp.p22) {
-    const double n = std::sqrt(sp.p11);
-    r.v1 = n > 0 ? Vec2{n, sp.p12 / n} : Vec2{1.0, 0.0};
-  } else {
-    const double n = std::sqrt(sp.p22);
-    r.v1 = Vec2{sp.p12 / n, n};
-  }
-  // Normalise the sign so that phi is in (-pi/2, pi/2].
-  if (r.v1.x < 0 || (r.v1.x == 0 && r.v1.y < 0)) r.v1 = -r.v1;
-  r.v1 = normalized(r.v1);
+  SymEigen r = sym_eigenvectors(s);
   r.phi = std::atan2(r.v1.y, r.v1.x);
-  r.v2 = perp(r.v1);
   return r;
 }
 

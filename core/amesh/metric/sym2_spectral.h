@@ -73,6 +73,30 @@ inline SymSpectral sym_spectral(const Sym2& s) {
   return r;
 }
 
+// Eigenvalues and unit eigenvectors of s (v1 of lambda1 >= lambda2, with v1.x > 0 or v1 = (0, 1);
+// v2 = perp(v1)), phi left 0: eigen_sym() without its atan2, for the generator's direction
+// choice (once per placement iteration), which needs the vectors only. Bit for bit those of
+// eigen_sym().
+inline SymEigen sym_eigenvectors(const Sym2& s) {
+  const SymSpectral sp = sym_spectral(s);
+  SymEigen r;
+  r.lambda1 = sp.l1;
+  r.lambda2 = sp.l2;
+  // v1 from the projector's dominant column.
+  if (sp.p11 >= sp.p22) {
+    const double n = std::sqrt(sp.p11);
+    r.v1 = n > 0 ? Vec2{n, sp.p12 / n} : Vec2{1.0, 0.0};
+  } else {
+    const double n = std::sqrt(sp.p22);
+    r.v1 = Vec2{sp.p12 / n, n};
+  }
+  // The sign that puts phi in (-pi/2, pi/2].
+  if (r.v1.x < 0 || (r.v1.x == 0 && r.v1.y < 0)) r.v1 = -r.v1;
+  r.v1 = normalized(r.v1);
+  r.v2 = perp(r.v1);
+  return r;
+}
+
 // f1 P1 + f2 P2 (P2 = I - P1: P2_11 = p22, P2_22 = p11, P2_12 = -p12).
 inline Sym2 spectral_apply(const SymSpectral& sp, double f1, double f2) {
   return {f1 * sp.p11 + f2 * sp.p22, (f1 - f2) * sp.p12, f1 * sp.p22 + f2 * sp.p11};

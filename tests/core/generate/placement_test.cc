@@ -245,37 +245,10 @@ TEST(Placement, GivenLogIsTheSamePlacement) {
   }
 }
 
-TEST(WalkMemo, AnswersOnlyTheExactInputs) {
-  gen::WalkMemo memo;
-  const gen::WalkMemo::Key k{{0.25, 0.5}, {1.0, 0.0}, 0.1, 1.0, 7};
-  double t = -1;
-  bool reached = false;
-  EXPECT_FALSE(memo.find(k, &t, &reached));  // empty
-  memo.put(k, 0.0625, true);
-  ASSERT_TRUE(memo.find(k, &t, &reached));
-  EXPECT_EQ(t, 0.0625);
-  EXPECT_TRUE(reached);
-  // Any other bit pattern misses: a neighbouring double, -0.0 for 0.0, another hint.
-  gen::WalkMemo::Key other = k;
-  other.s.x = std::nextafter(0.25, 1.0);
-  EXPECT_FALSE(memo.find(other, &t, &reached));
-  other = k;
-  other.d.y = -0.0;
-  EXPECT_FALSE(memo.find(other, &t, &reached));
-  other = k;
-  other.hint = 8;
-  EXPECT_FALSE(memo.find(other, &t, &reached));
-  other = k;
-  other.target = 0.5;
-  EXPECT_FALSE(memo.find(other, &t, &reached));
-  // A later entry in the same slot replaces it; the key is still checked.
-  memo.put(k, 0.125, false);
-  ASSERT_TRUE(memo.find(k, &t, &reached));
-  EXPECT_EQ(t, 0.125);
-  EXPECT_FALSE(reached);
-}
-
-TEST(Placement, RepeatedPlacementIsTheSameWithoutWalkingAgain) {
+// Another normal that snaps to the same eigenvector gives the same point, bit for bit, with the
+// same evaluations of the field (the placement is a pure function of the direction it snaps
+// to); a fresh context agrees.
+TEST(Placement, RepeatedPlacementIsTheSame) {
   int calls = 0;
   test::Ctx c(std::make_shared<test::FnField>([&calls](Vec2 p) {
     ++calls;
@@ -286,9 +259,6 @@ TEST(Placement, RepeatedPlacementIsTheSameWithoutWalkingAgain) {
   const gen::Placement1 a =
       gen::place_point(c.ctx, s, c.field->at(s), h1, {0.6, 0.8}, 1.0, /*aligned=*/true);
   const int first = calls;
-  // Another normal that snaps to the same eigenvector: the same point, bit for bit, and only
-  // the direction iterations (at most 5, and the source's metric here) evaluate the field again,
-  // not the walk.
   const gen::Placement1 b =
       gen::place_point(c.ctx, s, c.field->at(s), h2, {0.62, 0.78}, 1.0, /*aligned=*/true);
   ASSERT_EQ(a.dir.x, b.dir.x);
@@ -296,9 +266,8 @@ TEST(Placement, RepeatedPlacementIsTheSameWithoutWalkingAgain) {
   EXPECT_EQ(a.p.x, b.p.x);
   EXPECT_EQ(a.p.y, b.p.y);
   EXPECT_EQ(a.shortened, b.shortened);
-  EXPECT_LE(calls - first, 6);
-  EXPECT_GT(first, 6 + 8);  // the first placement walked
-  // The same placement in a fresh context walks (the memo is per context) and agrees.
+  EXPECT_EQ(calls - first, first);
+  EXPECT_GT(first, 6 + 8);  // the direction iterations and the walk
   test::Ctx fresh(c.field);
   const gen::Placement1 d =
       gen::place_point(fresh.ctx, s, c.field->at(s), h3, {0.6, 0.8}, 1.0, /*aligned=*/true);
