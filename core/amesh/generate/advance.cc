@@ -285,7 +285,7 @@ class Inserter {
   // near-duplicate vertices 0.01 apart in the metric.
   bool too_near(Vec2 p, const Metric2& mp, Index t0, double limit, double edge_close = kEdgeClose) {
     constexpr std::size_t kMaxVisit = 512;
-    const double reach = std::max(1.5 * limit, edge_close);
+    const double reach = std::max(1.5 * limit, edge_close), reach2 = reach * reach;
     if (mark_.size() < static_cast<std::size_t>(tri_.num_tri_slots())) {
       mark_.resize(static_cast<std::size_t>(tri_.num_tri_slots()), 0);
     }
@@ -349,7 +349,7 @@ class Inserter {
         const Index u = tri_.nbr[t][j];
         if (u == kNone || mark_[static_cast<std::size_t>(u)] == stamp_) continue;
         const Vec2 a = tri_.xy[tri_.v[t][next3(j)]], b = tri_.xy[tri_.v[t][prev3(j)]];
-        if (segment_distance(mp, p, a, b) < reach) visit(u);
+        if (segment_distance2(mp, p, a, b) < reach2) visit(u);
       }
     }
     return false;
@@ -364,10 +364,14 @@ class Inserter {
   std::vector<Index> ring_;
   // Distance from p to the segment [a, b], in the metric m.
   static double segment_distance(const Metric2& m, Vec2 p, Vec2 a, Vec2 b) {
+    return std::sqrt(segment_distance2(m, p, a, b));
+  }
+  // Its square (the flood compares it with the square of its reach: no root per edge).
+  static double segment_distance2(const Metric2& m, Vec2 p, Vec2 a, Vec2 b) {
     const Vec2 ab = b - a;
     const double len2 = m.length2(ab);
     const double s = len2 > 0 ? std::clamp(m.dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-    return m.length(p - (a + ab * s));
+    return std::max(0.0, m.length2(p - (a + ab * s)));
   }
 
   std::vector<Index> visited_;
