@@ -659,15 +659,19 @@ int run_growth(const std::string& name, const std::vector<double>& divs, const s
   }
   std::printf("\n");
   for (const auto& [label, rows] : series) print_growth_ratio(label, rows);
-  if (auto it = series.find("amesh exact"); it != series.end()) {
+  // The largest level of each amesh series against the issue's ~1M vertices in 5 s (BAMG's
+  // growth row, 886k in 59 s, is from the 200x200 grid).
+  for (const char* label : {"amesh exact", "amesh bg"}) {
+    auto it = series.find(label);
+    if (it == series.end()) continue;
     const GrowthRow* large = nullptr;
     for (const GrowthRow& g : it->second)
       if (g.ok && (large == nullptr || g.nv > large->nv)) large = &g;
     if (large != nullptr)
       std::printf(
-          "Target (issue 3): ~1M vertices in <= 5 s single thread: %lld vertices in %.2f s "
-          "cpu (%.2f s wall); time per vertex 20k -> 1M grows <= 1.5x (line above)\n",
-          large->nv, large->cpu, large->wall);
+          "Target (issue 3): ~1M vertices in <= 5 s single thread: %s: %lld vertices in %.2f s "
+          "cpu (%.2f s wall); time per vertex 20k -> 1M grows <= 1.5x (lines above)\n",
+          label, large->nv, large->cpu, large->wall);
   }
   std::printf(
       "peak MiB: ru_maxrss of the child that ran the generation (amesh; \"MiB before\" = its RSS "
