@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <new>
 #include <optional>
+#include <stdexcept>
 
 #include "amesh/generate/advance.h"
 #include "amesh/generate/boundary.h"
@@ -300,8 +302,30 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
 
 }  // namespace
 
+namespace {
+Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOptions& options,
+                                      const ProgressFn& progress, const CancelFn& cancel);
+}  // namespace
+
+// Memory running out (a metric finer than the machine holds, within max_vertices) is a status
+// like any other: nothing throws out of the API.
 Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options,
                             const ProgressFn& progress, const CancelFn& cancel) {
+  try {
+    return adapt_unguarded(input, options, progress, cancel);
+  } catch (const std::bad_alloc&) {
+    return resource_exhausted("out of memory while generating the mesh (max_vertices = " +
+                              std::to_string(options.max_vertices) + ")");
+  } catch (const std::length_error&) {
+    return resource_exhausted("out of memory while generating the mesh (max_vertices = " +
+                              std::to_string(options.max_vertices) + ")");
+  }
+}
+
+namespace {
+
+Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOptions& options,
+                                      const ProgressFn& progress, const CancelFn& cancel) {
   if (!input.metric) return invalid_argument("no metric field given");
   AMESH_RETURN_IF_ERROR(validate_options(options));
   AMESH_RETURN_IF_ERROR(input.domain.validate());
@@ -348,4 +372,5 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
   return result;
 }
 
+}  // namespace
 }  // namespace amesh

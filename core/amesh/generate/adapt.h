@@ -84,6 +84,9 @@ struct AdaptResult {
   std::vector<std::pair<std::string, double>> counters;
 };
 
+// Errors: INVALID_ARGUMENT (options, domain, a metric tensor that is not finite and positive
+// definite), RESOURCE_EXHAUSTED (max_vertices; memory running out), CANCELLED. Nothing throws
+// out of it but what the caller's own callbacks or field throw.
 Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options = {},
                             const ProgressFn& progress = {}, const CancelFn& cancel = {});
 

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <map>
@@ -17,6 +18,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "amesh/generate/boundary.h"
 #include "amesh/generate/complexity.h"
@@ -199,6 +203,46 @@ Figures check_adapt(const std::string& name, const Domain& d,
   EXPECT_LE(el.max, 2.5);
   if (out) *out = std::move(*r);
   return fig;
+}
+
+// Memory running out is RESOURCE_EXHAUSTED, not an exception out of adapt(): in a child
+// process whose address space is capped 48 MB above what it has (chi with eps / 64 asks for
+// ~300k vertices, ~100 MB), adapt() returns the status (before the guard the child died of the
+// uncaught std::bad_alloc). Not under a sanitizer, whose shadow memory needs the address space.
+TEST(Adapt, MemoryRunningOutIsResourceExhausted) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the address space is capped: not under a sanitizer";
+#else
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {  // the child leaves by _exit only (an exception would run gtest on in it)
+    try {
+      auto f = make_analytic_field("chi", {{"scale", 64.0}});
+      if (!f) _exit(3);
+      long pages = 0;
+      std::FILE* statm = std::fopen("/proc/self/statm", "r");
+      if (statm == nullptr || std::fscanf(statm, "%ld", &pages) != 1) _exit(4);
+      std::fclose(statm);
+      rlimit lim{};
+      lim.rlim_cur = lim.rlim_max =
+          static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) +
+          (rlim_t{48} << 20);
+      if (setrlimit(RLIMIT_AS, &lim) != 0) _exit(4);
+      auto r = adapt({Domain::unit_square(), *f}, AdaptOptions{});
+      if (r.has_value()) _exit(5);
+      _exit(r.status().code() == StatusCode::kResourceExhausted ? 0 : 6);
+    } catch (...) {
+      _exit(7);
+    }
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child died (signal " << WTERMSIG(status) << ")";
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "3: no field, 4: no address-space limit, 5: it meshed within the limit, 6: another "
+         "status, 7: an exception out of adapt()";
+#endif
 }
 
 TEST(Adapt, SquareUniform) {
