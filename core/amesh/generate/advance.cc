@@ -915,10 +915,14 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         if (u != kNone && u < t && (!partial || in_cand[static_cast<std::size_t>(u)])) continue;
         const Index a = tri.v[t][next3(j)], b = tri.v[t][prev3(j)];
         const bool measure = measure_hidden && pass == 0;
-        if (!measure && !vertex_edge_longer(tri, a, b, kFillSplit)) continue;
-        double l = vertex_edge_length(tri, a, b);
+        // The vertex-metric length's logarithm only where its value is used: an edge long by
+        // it, or near unit and measured below (the end lengths bound it first).
+        const EdgeEnds ends(tri, a, b);
+        const bool long_by_vertices = ends.longer(kFillSplit);
+        if (!long_by_vertices && (!measure || !ends.longer(0.6))) continue;
+        double l = long_by_vertices ? vertex_edge_length(tri, a, b) : 0.0;
         const std::uint64_t key = edge_key(std::min(a, b), std::max(a, b));
-        if (measure && l > 0.6 && l <= kFillSplit && (!measured || measured->insert(key))) {
+        if (measure && !long_by_vertices && (!measured || measured->insert(key))) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
           const double l4 = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4);
@@ -1114,8 +1118,9 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
           if (l > kRepairLong) longs.push_back({l, a, b});
           continue;
         }
-        if (!vertex_edge_longer(tri, a, b, 1.2)) {
-          if (!vertex_edge_longer(tri, a, b, 0.8)) continue;
+        const EdgeEnds ends(tri, a, b);  // both thresholds from one pair of end lengths
+        if (!ends.longer(1.2)) {
+          if (!ends.longer(0.8)) continue;
           if (measured && measured->contains(edge_key(std::min(a, b), std::max(a, b)))) continue;
         }
         // Four points first (two missed a fine zone between them): an edge that far below the
