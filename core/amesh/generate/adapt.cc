@@ -311,14 +311,16 @@ Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOption
 // like any other: nothing throws out of the API.
 Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options,
                             const ProgressFn& progress, const CancelFn& cancel) {
+  const auto out_of_memory = [&options] {
+    return resource_exhausted("out of memory while generating the mesh (max_vertices = " +
+                              std::to_string(options.max_vertices) + ")");
+  };
   try {
     return adapt_unguarded(input, options, progress, cancel);
   } catch (const std::bad_alloc&) {
-    return resource_exhausted("out of memory while generating the mesh (max_vertices = " +
-                              std::to_string(options.max_vertices) + ")");
+    return out_of_memory();
   } catch (const std::length_error&) {
-    return resource_exhausted("out of memory while generating the mesh (max_vertices = " +
-                              std::to_string(options.max_vertices) + ")");
+    return out_of_memory();
   }
 }
 

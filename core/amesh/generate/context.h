@@ -4,11 +4,9 @@
 // the options, cancellation and progress.
 #pragma once
 
-#include <chrono>
-#include <cmath>
 #include <cstdint>
 #include <limits>
-#include <vector>
+#include <string_view>
 
 #include "amesh/generate/adapt.h"
 #include "amesh/metric/metric_field.h"
