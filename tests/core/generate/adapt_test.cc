@@ -669,6 +669,102 @@ TEST(Adapt, WavyLayerBetweenTwoHolesKeepsEdgesBelowTwo) {
   }
 }
 
+// NACA 0012 (100 points, closed sharp trailing edge) at 4 degrees in the box [-1,2] x [-1,1],
+// a hole with a boundary-layer metric: normal size 1e-4 growing by 0.25 per unit distance from
+// the profile (anisotropy 100 at the wall), tangential 0.01 growing by 0.5, both capped at 0.1;
+// the normal is that of the nearest point of the profile (of its segment on the profile
+// itself). The layer wraps a leading edge whose radius (0.016) is near the tangential size and
+// meets itself at the trailing edge, a corner of about 16 degrees. With every profile point a
+// corner (the boundary checked to 1e-12 by check_adapt) and without flags (a smooth curve
+// resampled by chords between its corners: vertices on it, the trailing edge kept). Observed
+// (flagged / not): 4390 / 4432 vertices, 2.50 / 2.30% of the angles above 120, 0.79 / 0.60%
+// above 160, max 1.96 / 1.99, 87.0 / 86.0% aligned.
+TEST(Adapt, BoundaryLayerAroundAnAirfoil) {
+  constexpr int n = 100;
+  const double ca = std::cos(4 * kPi / 180), sa = std::sin(4 * kPi / 180);
+  BoundaryLoop wing;
+  for (int i = 0; i < n; ++i) {  // upper surface from the trailing edge, then the lower one
+    const double th = 2 * kPi * i / n;
+    const double x = 0.5 * (1 + std::cos(th));
+    const double yt = 0.6 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x +
+                             0.2843 * x * x * x - 0.1036 * x * x * x * x);
+    const double y = i == 0 ? 0.0 : (th < kPi ? yt : -yt);
+    wing.points.push_back({ca * x + sa * y, -sa * x + ca * y});
+  }
+  const std::vector<Vec2> w = wing.points;
+  auto f = std::make_shared<test::FnField>([w](Vec2 p) {
+    double best = 1e300;
+    Vec2 nrm{0, 1};
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      const Vec2 a = w[k], e = w[(k + 1) % w.size()] - a;
+      const double t = std::clamp(dot(p - a, e) / dot(e, e), 0.0, 1.0);
+      const Vec2 off = p - (a + e * t);
+      const double dist = norm(off);
+      if (dist < best) {
+        best = dist;
+        nrm = dist > 1e-12 ? off * (1 / dist) : normalized(Vec2{-e.y, e.x});
+      }
+    }
+    const double ht = std::min(0.1, 0.01 + 0.5 * best);
+    const double hn = std::min(ht, 1e-4 + 0.25 * best);
+    const Vec2 t{-nrm.y, nrm.x};
+    const double a = 1 / (hn * hn), b = 1 / (ht * ht);
+    return Metric2::from_sym(Sym2{a * nrm.x * nrm.x + b * t.x * t.x,
+                                  a * nrm.x * nrm.y + b * t.x * t.y,
+                                  a * nrm.y * nrm.y + b * t.y * t.y});
+  });
+  for (bool flagged : {true, false}) {
+    SCOPED_TRACE(flagged ? "every point a corner" : "no corner flags");
+    Domain d = Domain::rectangle({-1, -1}, {2, 1});
+    d.loops.push_back(wing);
+    if (flagged) d.loops.back().corner.assign(n, true);
+    AdaptResult res;
+    if (flagged) {
+      check_adapt("airfoil_layer", d, f, 75, {}, &res, 75);
+    } else {
+      auto r = adapt({d, f});
+      ASSERT_TRUE(r.has_value()) << r.status().to_string();
+      res = std::move(*r);
+      EXPECT_TRUE(res.report.validity.ok) << res.report.validity.first_problem;
+      for (Index e = 0; e < res.mesh.num_edges(); ++e) {
+        for (Index v : res.mesh.edge[e])
+          EXPECT_LE(boundary_distance(d, res.mesh.xy[v]), 1e-12) << "edge " << e;
+      }
+    }
+    const QualityReport& q = res.report;
+    const std::string p = flagged ? "airfoil_flagged_" : "airfoil_smooth_";
+    ::testing::Test::RecordProperty(p + "nv", static_cast<int>(res.mesh.num_vertices()));
+    ::testing::Test::RecordProperty(p + "gt120", std::to_string(q.angles.pct_gt120));
+    ::testing::Test::RecordProperty(p + "gt160", std::to_string(q.angles.pct_gt160));
+    ::testing::Test::RecordProperty(p + "max", std::to_string(q.edge_length.max));
+    ::testing::Test::RecordProperty(p + "aligned", std::to_string(q.alignment.pct_within_10deg));
+    EXPECT_LE(q.edge_length.max, 2.0);
+    EXPECT_LE(q.angles.pct_gt120, 4.0);
+    EXPECT_LE(q.angles.pct_gt160, 1.5);
+    EXPECT_GE(q.alignment.pct_within_10deg, 80.0);
+    // The trailing edge (a corner by its angle) is a vertex of the mesh.
+    EXPECT_NE(std::find(res.mesh.xy.begin(), res.mesh.xy.end(), w[0]), res.mesh.xy.end());
+  }
+}
+
+// Acute corners: wedges of 5 and 1 degrees at a uniform size (the corner's own triangles are as
+// thin as the corner; none may be inverted or flat, and the boundary is kept). Observed: 543
+// and 222 vertices, max 1.69 and 1.70, smallest angle 5.0 and 1.0 degrees (the corners').
+TEST(Adapt, AcuteWedges) {
+  for (double deg : {5.0, 1.0}) {
+    const double a = deg * kPi / 180;
+    BoundaryLoop l;
+    l.points = {{0, 0}, {1, 0}, {std::cos(a), std::sin(a)}};
+    Domain d;
+    d.loops.push_back(l);
+    AdaptResult res;
+    check_adapt("wedge_" + std::to_string(static_cast<int>(deg)), d,
+                analytic("uniform", {{"h", 0.01}}), 75, {}, &res, 75);
+    EXPECT_LE(res.report.edge_length.max, 2.0) << deg;
+    EXPECT_NEAR(res.report.angles.min, deg, 0.5) << deg;
+  }
+}
+
 // A straight tanh layer (diag): when every front advanced generation by generation, the fronts
 // from both sides met in the layer's middle with their columns staggered, a seam of triangles
 // near 180 degrees: 2.2% of the angles above 120. With the finest steps first one front
