@@ -13,22 +13,28 @@ double cos_angle_at(const Metric2& m, Vec2 p, Vec2 q, Vec2 r) {  // angle at p
 
 // In-circle test of d against CCW (a, b, c) in the Euclidean space of the constant metric m, with
 // b, c, d given relative to a: mapping by M^{1/2} multiplies the orientation minors by
-// sqrt(det M) > 0 and turns |p|^2 into p^T M p, so no square root of M is needed. Returns a
-// dimensionless value, > 0 when d is inside.
-double incircle_metric(const Metric2& m, Vec2 b, Vec2 c, Vec2 d) {
+// sqrt(det M) > 0 and turns |p|^2 into p^T M p, so no square root of M is needed. The test's
+// dimensionless value is ic = -det sqrt(det M) / scale (> 0 when d is inside), scaled by the
+// product of the squared diagonals (|c - b|^2 |d - a|^2), which is the same from either side of
+// the edge and after the flip, so the test is exactly antisymmetric under it. It runs ~20 times
+// per inserted point and only its comparisons with +-tie are needed: `side` is the sign of ic,
+// `beyond` whether |ic| > tie, from squares (ic^2 = det^2 det M / scale^2: neither the square
+// root nor the division sits in the chain).
+struct InCircle {
+  int side;     // sign of ic
+  bool beyond;  // |ic| > tie
+};
+InCircle incircle_metric(const Metric2& m, Vec2 b, Vec2 c, Vec2 d, double tie) {
   const double bb = m.length2(b), cc = m.length2(c), dd = m.length2(d);
   const double det =
       b.x * (c.y * dd - cc * d.y) - b.y * (c.x * dd - cc * d.x) + bb * (c.x * d.y - c.y * d.x);
-  // Scaled by the product of the squared diagonals (|c - b|^2 |d - a|^2), which is the same from
-  // either side of the edge and after the flip, so the test is exactly antisymmetric under it.
-  const double scale = m.length2(c - b) * dd;
-  // rows (b, c, d) relative to a: inside <=> det < 0. sqrt(det M) only scales the value (its
-  // sign is that of -det): the plain product where it does not cancel, which is all but the
-  // most anisotropic metrics (the compensated one costs two fma calls on a build without FMA,
-  // and this test runs ~20 times per inserted point).
+  const double scale = m.length2(c - b) * dd + 1e-300;
+  // det M: the plain product where it does not cancel, which is all but the most anisotropic
+  // metrics (the compensated one costs two fma calls on a build without FMA).
   const double dm = m.m11() * m.m22() - m.m12() * m.m12();
-  const double sqrt_det_m = dm > 1e-6 * m.m11() * m.m22() ? std::sqrt(dm) : m.sqrt_det();
-  return -det * sqrt_det_m / (scale + 1e-300);
+  const double det_m = dm > 1e-6 * m.m11() * m.m22() ? dm : std::max(0.0, m.det());
+  const double ts = tie * scale;
+  return {det < 0 ? 1 : (det > 0 ? -1 : 0), det * det * det_m > ts * ts};
 }
 
 }  // namespace
@@ -50,11 +56,11 @@ bool should_flip(const Tri& tri, Index t, int j) {
   const Sym2 s = tri.met[a].sym() + tri.met[b].sym() + tri.met[c].sym() + tri.met[d].sym();
   const Metric2 m = Metric2::from_sym(s * 0.25);
   const Vec2 pa = tri.xy[a];
-  const double ic = incircle_metric(m, tri.xy[b] - pa, tri.xy[c] - pa, tri.xy[d] - pa);
   constexpr double kTie = 1e-6;
-  if (ic < -kTie) return false;
+  const InCircle ic = incircle_metric(m, tri.xy[b] - pa, tri.xy[c] - pa, tri.xy[d] - pa, kTie);
+  if (ic.beyond && ic.side < 0) return false;
   if (!tri.flippable(t, j)) return false;
-  if (ic > kTie) return true;
+  if (ic.beyond && ic.side > 0) return true;
   // Nearly co-circular: min-max metric angle decides.
   const Vec2 xa = tri.xy[a], xb = tri.xy[b], xc = tri.xy[c], xd = tri.xy[d];
   const double now = std::max(max_metric_angle(m, xa, xb, xc), max_metric_angle(m, xd, xc, xb));
