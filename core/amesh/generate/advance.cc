@@ -240,6 +240,8 @@ class Inserter {
   // Locate points by walks that go around holes and re-entrant corners (Tri::walk go_around):
   // for points known to be inside the domain, far from where the walk starts.
   void set_go_around(bool on) { go_around_ = on; }
+  // Boundary edges' distances also in the metric at the foot (wall_near()).
+  void set_wall_metric_at_foot(bool on) { wall_at_foot_ = on; }
 
   // The vertex the last refused candidate was too close to (kNone: a boundary edge, or the
   // walk, refused it).
@@ -320,12 +322,9 @@ class Inserter {
             }
           }
         }
-        if (tri_.constrained(t, j)) {
-          const Vec2 a = tri_.xy[v[next3(j)]], b = tri_.xy[v[prev3(j)]];
-          if (segment_distance(mp, p, a, b) < edge_close) {
-            last_near_ = kNone;
-            return true;
-          }
+        if (tri_.constrained(t, j) && wall_near(p, mp, v[next3(j)], v[prev3(j)], edge_close)) {
+          last_near_ = kNone;
+          return true;
         }
       }
       return false;
@@ -360,8 +359,27 @@ class Inserter {
   AdvanceStats& stats_;
   Index last_near_ = kNone;
   bool go_around_ = false;
+  bool wall_at_foot_ = false;
   std::vector<std::pair<Index, int>> stack_;
   std::vector<Index> ring_;
+  // Whether p (metric mp) is closer than `limit` to the boundary edge (a, b): in mp, or, with
+  // wall_at_foot_, in the mean of mp's distance and that in the metric at the foot of p on the
+  // edge (as a vertex's distance is the mean of its and p's). For the report's repair: a metric
+  // discontinuous across a corner's bisector (the boundary layers of two walls, each with the
+  // normal of the nearest) is coarse across the other wall on either side, so every split point
+  // near the corner was too close to one wall in its own metric, and the corner's edges stayed
+  // at 3-5 in the metric.
+  bool wall_near(Vec2 p, const Metric2& mp, Index ia, Index ib, double limit) const {
+    const Vec2 a = tri_.xy[ia], b = tri_.xy[ib];
+    const double d = segment_distance(mp, p, a, b);
+    if (d >= limit || !wall_at_foot_) return d < limit;
+    const Vec2 ab = b - a;
+    const double len2 = mp.length2(ab);
+    const double s = len2 > 0 ? std::clamp(mp.dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+    LocateHint h = tri_.hint[ia];
+    const Metric2 mf = ctx_.metric(a + ab * s, h);
+    return 0.5 * (d + segment_distance(mf, p, a, b)) < limit;
+  }
   // Distance from p to the segment [a, b], in the metric m.
   static double segment_distance(const Metric2& m, Vec2 p, Vec2 a, Vec2 b) {
     return std::sqrt(segment_distance2(m, p, a, b));
@@ -1059,6 +1077,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
                       int max_rounds, const std::vector<std::array<Index, 2>>* seeds) {
   const bool exhaustive = seeds != nullptr;
   Inserter ins(tri, ctx, stats);
+  ins.set_wall_metric_at_foot(exhaustive);
   struct Long {
     double len;
     Index a, b;

@@ -747,6 +747,34 @@ TEST(Adapt, BoundaryLayerAroundAnAirfoil) {
   }
 }
 
+// Boundary layers on all four walls of the square, each point taking the layer of its nearest
+// wall (normal size 1e-4 growing by 0.1 or 0.3, tangential 0.01 growing by 0.5): the metric is
+// discontinuous across each corner's bisector, fine across the bottom wall on one side and
+// across the left wall on the other, and coarse across the other wall on either side. The
+// report's repair split the corners' long edges at points each too close to a wall in its own
+// metric alone, and refused them all: edges of 5.14 and 4.23 stayed. It now also measures a
+// wall's distance in the metric at the foot on it (the mean of the two, as for vertices).
+// Observed: max 1.93 and 1.87.
+TEST(Adapt, BoundaryLayersMeetingAtCornersKeepEdgesBelowTwo) {
+  for (double g : {0.1, 0.3}) {
+    auto f = std::make_shared<test::FnField>([g](Vec2 p) {
+      const double dist[4] = {p.y, 1 - p.x, 1 - p.y, p.x};
+      const Vec2 normal[4] = {{0, 1}, {1, 0}, {0, 1}, {1, 0}};
+      const int k = static_cast<int>(std::min_element(dist, dist + 4) - dist);
+      const double d = std::max(0.0, dist[k]);
+      const double ht = std::min(0.1, 0.01 + 0.5 * d), hn = std::min(ht, 1e-4 + g * d);
+      const Vec2 n = normal[k], t{-n.y, n.x};
+      const double a = 1 / (hn * hn), b = 1 / (ht * ht);
+      return Metric2::from_sym(Sym2{a * n.x * n.x + b * t.x * t.x, a * n.x * n.y + b * t.x * t.y,
+                                    a * n.y * n.y + b * t.y * t.y});
+    });
+    AdaptResult res;
+    check_adapt("corner_layers_" + std::to_string(g), Domain::unit_square(), f, 75, {}, &res, 75);
+    EXPECT_LE(res.report.edge_length.max, 2.0) << g;
+    EXPECT_TRUE(res.warnings.empty()) << g;
+  }
+}
+
 // Acute corners: wedges of 5 and 1 degrees at a uniform size (the corner's own triangles are as
 // thin as the corner; none may be inverted or flat, and the boundary is kept). Observed: 543
 // and 222 vertices, max 1.69 and 1.70, smallest angle 5.0 and 1.0 degrees (the corners').
