@@ -7,10 +7,14 @@ add_executable(amesh_stress amesh_stress.cc)
 target_link_libraries(amesh_stress PRIVATE amesh::core CLI11::CLI11)
 amesh_warnings(amesh_stress)
 
-# stress_sweep: 60 random domain/metric cases (README "Benchmarks"), a few seconds; fails when a
-# run errors or a mesh is invalid (long edges a metric forces are flagged, not failed).
-add_test(NAME stress_sweep COMMAND amesh_stress --seeds 60)
-set_tests_properties(stress_sweep PROPERTIES TIMEOUT 300)
+# stress_sweep: 60 random domain/metric cases (README "Benchmarks"), a few seconds, and
+# stress_sweep_shapes: 40 of the other domains (airfoils, wedges, stars, disks, narrow gaps,
+# combs); each fails when a run errors, a mesh is invalid or has an edge above 2 in the metric
+# (seeds 0-999: none of the first set, 1 of the other, seed 507: a circular shock whose
+# tangential size leaves its core by ~9 normal sizes within one element).
+add_test(NAME stress_sweep COMMAND amesh_stress --seeds 60 --strict)
+add_test(NAME stress_sweep_shapes COMMAND amesh_stress --shapes more --seeds 40 --strict)
+set_tests_properties(stress_sweep stress_sweep_shapes PROPERTIES TIMEOUT 300)
 
 # bench_smoke (label "bench", opt-in: runs with AMESH_BENCH_TESTS=1, else skipped) keeps the
 # bench from rotting: one small case table (diag from the background, AP aligned, triangles and

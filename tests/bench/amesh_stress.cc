@@ -7,11 +7,17 @@
 //   amesh_stress --kind cshock          # one kind of metric only
 //   amesh_stress --background 200       # each metric sampled on a 200x200 background mesh
 //   amesh_stress --quads --gradation 1.3
+//   amesh_stress --shapes more          # the other domains (airfoils, wedges, stars, ...)
 //   amesh_stress --out DIR              # write the meshes of the flagged cases (.mesh)
 //   amesh_stress --warnings             # and print the generator's warnings for them
 //
 // Domains: the unit square; an L-shape with a random reentrant corner; a channel 1 x w
-// (w in [0.02, 0.1]); the square with 1-3 round holes (radius 0.02-0.15, 24-95 sides). Metrics
+// (w in [0.02, 0.1]); the square with 1-3 round holes (radius 0.02-0.15, 24-95 sides). With
+// --shapes more: a NACA 00xx profile (thickness 6-24%, angle of attack -15..15 degrees, 40-200
+// points, every point a corner or a smooth curve) as a hole in [-1,2] x [-1,1]; a wedge with a
+// corner of 2-20 degrees; a star of 5-16 spikes (inner radius 0.15-0.6 of the outer); a disk of
+// 60-400 sides with 0-2 holes; the square with a round hole 1e-4..1e-2 from a wall; a comb of
+// 3-10 teeth 0.004-0.03 wide (for these the boundary layer grows from every wall). Metrics
 // (hmax in [0.02, 0.1]): a straight shock (normal size 1e-4..5e-3 in a Gaussian core of
 // half-width 0.002-0.03), a circular shock (centre in [-0.5, 1.5]^2, radius 0.2-1), a boundary
 // layer on the walls and holes (first size 1e-4..2e-3, growth 0.1-0.5 per unit distance), the
@@ -21,7 +27,8 @@
 // A case is flagged (<<<) when its mesh is invalid, its longest edge is above 2 in the metric
 // (the report's 8-point measure, as evaluate.py), or a quad is not strictly convex. Exit
 // status 1 when a run fails or a mesh is invalid; flagged long edges alone do not fail it
-// (a metric can ask for what no mesh gives: the report's warning says where).
+// (a metric can ask for what no mesh gives: the report's warning says where), unless --strict.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -82,7 +89,119 @@ struct Case {
   std::shared_ptr<const MetricField> field;
 };
 
-Case make_case(int seed, int kind_override) {
+// Distance from p to the nearest segment of the loops and that segment's unit normal towards p
+// (the segment's own normal on it).
+double wall_distance(const std::vector<std::vector<Vec2>>& loops, Vec2 p, Vec2* n) {
+  double best = INFINITY;
+  for (const auto& l : loops) {
+    for (std::size_t k = 0; k < l.size(); ++k) {
+      const Vec2 a = l[k], e = l[(k + 1) % l.size()] - a;
+      const double t = std::clamp(dot(p - a, e) / dot(e, e), 0.0, 1.0);
+      const Vec2 off = p - (a + e * t);
+      const double d = norm(off);
+      if (d < best) {
+        best = d;
+        *n = d > 1e-12 ? off * (1 / d) : normalized(Vec2{-e.y, e.x});
+      }
+    }
+  }
+  return best;
+}
+
+BoundaryLoop naca(double thick, double aoa, int n) {
+  BoundaryLoop l;
+  const double ca = std::cos(aoa), sa = std::sin(aoa);
+  for (int i = 0; i < n; ++i) {  // upper surface from the trailing edge, then the lower one
+    const double th = 2 * kPi * i / n;
+    const double x = 0.5 * (1 + std::cos(th));
+    const double yt = 5 * thick *
+                      (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x -
+                       0.1036 * x * x * x * x);
+    const double y = i == 0 ? 0.0 : (th < kPi ? yt : -yt);
+    l.points.push_back({ca * x + sa * y, -sa * x + ca * y});
+  }
+  return l;
+}
+
+// One of the --shapes more domains; `walls` gets the loops a boundary layer grows from.
+void more_domain(std::mt19937& rng, Case& c, std::vector<std::vector<Vec2>>& walls) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  const auto u = [&](double a, double b) { return a + (b - a) * unit(rng); };
+  char buf[160];
+  switch (rng() % 6) {
+    case 0: {
+      const double t = u(0.06, 0.24), aoa = u(-15, 15);
+      const int n = 40 + static_cast<int>(rng() % 161);
+      const bool flagged = rng() % 2 == 0;
+      c.domain = Domain::rectangle({-1, -1}, {2, 1});
+      c.domain.loops.push_back(naca(t, aoa * kPi / 180, n));
+      if (flagged) c.domain.loops.back().corner.assign(static_cast<std::size_t>(n), true);
+      std::snprintf(buf, sizeof buf, "naca%02d %+.0f %d%s", static_cast<int>(100 * t + 0.5), aoa, n,
+                    flagged ? "c" : "");
+      break;
+    }
+    case 1: {
+      const double a = u(2, 20);
+      BoundaryLoop l;
+      l.points = {{0, 0}, {1, 0}, {std::cos(a * kPi / 180), std::sin(a * kPi / 180)}};
+      c.domain.loops = {l};
+      std::snprintf(buf, sizeof buf, "wedge %.1f", a);
+      break;
+    }
+    case 2: {
+      const int k = 5 + static_cast<int>(rng() % 12);
+      const double ri = u(0.15, 0.6);
+      BoundaryLoop l;
+      for (int i = 0; i < 2 * k; ++i) {
+        const double a = kPi * i / k, r = i % 2 ? 0.5 * ri : 0.5;
+        l.points.push_back({0.5 + r * std::cos(a), 0.5 + r * std::sin(a)});
+      }
+      c.domain.loops = {l};
+      std::snprintf(buf, sizeof buf, "star %d %.2f", k, ri);
+      break;
+    }
+    case 3: {
+      const int n = 60 + static_cast<int>(rng() % 341), nh = static_cast<int>(rng() % 3);
+      BoundaryLoop l = circle({0.5, 0.5}, 0.5, n);
+      std::reverse(l.points.begin(), l.points.end());
+      c.domain.loops = {l};
+      for (int i = 0; i < nh; ++i) {  // on either side of the centre, apart
+        const double r = u(0.03, 0.15), x = i == 0 ? u(0.25, 0.38) : u(0.62, 0.75);
+        c.domain.loops.push_back(circle({x, u(0.4, 0.6)}, r, 24 + static_cast<int>(rng() % 72)));
+      }
+      std::snprintf(buf, sizeof buf, "disk %d +%d", n, nh);
+      break;
+    }
+    case 4: {
+      const double gap = std::exp(u(std::log(1e-4), std::log(1e-2))), r = u(0.1, 0.3);
+      c.domain = Domain::unit_square();
+      c.domain.loops.push_back(circle({1 - gap - r, u(r + 0.05, 0.95 - r)}, r, 48));
+      std::snprintf(buf, sizeof buf, "gap %.1e", gap);
+      break;
+    }
+    default: {
+      const int k = 3 + static_cast<int>(rng() % 8);
+      const double w = u(0.004, 0.03), pitch = 1.0 / k;
+      BoundaryLoop l;
+      l.points = {{0, 0}, {1, 0}};
+      for (int i = k - 1; i >= 0; --i) {  // tooth i: [x0, x0 + w] x [0.5, 1], then its slot
+        const double x0 = i * pitch + 0.5 * (pitch - w);
+        if (i == k - 1) l.points.push_back({1, 0.5});
+        l.points.push_back({x0 + w, 0.5});
+        l.points.push_back({x0 + w, 1});
+        l.points.push_back({x0, 1});
+        l.points.push_back({x0, 0.5});
+      }
+      l.points.push_back({0, 0.5});
+      c.domain.loops = {l};
+      std::snprintf(buf, sizeof buf, "comb %d %.3f", k, w);
+    }
+  }
+  c.domain_name = buf;
+  for (const BoundaryLoop& l : c.domain.loops) walls.push_back(l.points);
+}
+
+Case make_case(int seed, int kind_override, bool more) {
   std::mt19937 rng(static_cast<std::uint32_t>(seed));
   std::uniform_real_distribution<double> unit(0, 1);
   const auto u = [&](double a, double b) { return a + (b - a) * unit(rng); };
@@ -90,7 +209,14 @@ Case make_case(int seed, int kind_override) {
   Case c;
   std::vector<std::pair<Vec2, double>> holes;
   char buf[160];
-  switch (rng() % 5) {
+  std::vector<std::vector<Vec2>> walls;  // --shapes more: a boundary layer grows from these
+  // (The classic domains draw first, so that a seed gives the same case as before.)
+  std::mt19937 more_rng(static_cast<std::uint32_t>(seed) ^ 0x5eedu);
+  constexpr unsigned kMore = 100;
+  switch (more ? kMore : rng() % 5) {
+    case kMore:
+      more_domain(more_rng, c, walls);
+      break;
     case 0:
       c.domain = Domain::unit_square();
       c.domain_name = "square";
@@ -111,7 +237,7 @@ Case make_case(int seed, int kind_override) {
       c.domain_name = buf;
       break;
     }
-    default: {
+    default: {  // 3, 4
       c.domain = Domain::unit_square();
       const int want = 1 + static_cast<int>(rng() % 3);
       for (int tries = 0; static_cast<int>(holes.size()) < want && tries < 100; ++tries) {
@@ -151,10 +277,11 @@ Case make_case(int seed, int kind_override) {
     std::snprintf(buf, sizeof buf, "cshock hn %.1e w %.3f R %.2f", hn, w, R);
   } else if (kind == 2) {
     const double h0 = log_u(1e-4, 2e-3), g = u(0.1, 0.5);
-    const bool walls = holes.empty() || c.domain_name.rfind("channel", 0) == 0;
+    const bool on_walls = holes.empty() || c.domain_name.rfind("channel", 0) == 0;
     f = [=](Vec2 p) {
       double best = INFINITY;
       Vec2 n{0, 1};
+      if (!walls.empty()) best = wall_distance(walls, p, &n);
       for (const auto& h : holes) {
         const Vec2 q = p - h.first;
         const double r = std::max(norm(q), 1e-12), d = std::max(0.0, r - h.second);
@@ -164,7 +291,7 @@ Case make_case(int seed, int kind_override) {
         }
       }
       const double dy = std::min(p.y - lo.y, hi.y - p.y);
-      if (walls && dy < best) {
+      if (walls.empty() && on_walls && dy < best) {
         best = std::max(dy, 0.0);
         n = {0, 1};
       }
@@ -241,12 +368,16 @@ int strictly_convex_violations(const Mesh& m) {
 int main(int argc, char** argv) {
   CLI::App app{"amesh stress sweep: random domains and metrics through adapt()"};
   int seeds = 200, first = 0, background = 0;
-  std::string kind = "all", out;
-  bool quads = false, warnings = false;
+  std::string kind = "all", out, shapes = "classic";
+  bool quads = false, warnings = false, strict = false;
   double gradation = 0;
   app.add_option("--seeds", seeds, "number of cases")->check(CLI::Range(1, 1000000));
   app.add_option("--first", first, "first seed")->check(CLI::NonNegativeNumber);
   app.add_option("--kind", kind, "all | shock | cshock | blayer | tanh | xshock");
+  app.add_option("--shapes", shapes,
+                 "classic (squares, L-shapes, channels, round holes) | more (airfoils, wedges, "
+                 "stars, disks, narrow gaps, combs)")
+      ->check(CLI::IsMember({"classic", "more"}));
   app.add_option("--background", background,
                  "sample each metric on an n x n background mesh (0: analytic)")
       ->check(CLI::Range(0, 2000));
@@ -254,6 +385,7 @@ int main(int argc, char** argv) {
   app.add_option("--gradation", gradation, "AdaptOptions::gradation (0: off)");
   app.add_option("--out", out, "write the flagged cases' meshes here");
   app.add_flag("--warnings", warnings, "print the generator's warnings for the flagged cases");
+  app.add_flag("--strict", strict, "exit status 1 when a case is flagged too");
   CLI11_PARSE(app, argc, argv);
   int kind_override = -1;
   if (kind != "all") {
@@ -269,7 +401,7 @@ int main(int argc, char** argv) {
   double sum120 = 0, sum160 = 0, sum_al = 0;
   long long vertices = 0;
   for (int seed = first; seed < first + seeds; ++seed) {
-    Case c = make_case(seed, kind_override);
+    Case c = make_case(seed, kind_override, shapes == "more");
     std::shared_ptr<const MetricField> field =
         background > 0 ? on_background(c, background) : c.field;
     if (!field) {
@@ -322,5 +454,5 @@ int main(int argc, char** argv) {
       "quad); mean %% of angles > 120: %.2f, > 160: %.2f; mean %% aligned: %.1f; %lld vertices\n",
       runs, failed, invalid, flagged, runs ? sum120 / runs : 0.0, runs ? sum160 / runs : 0.0,
       runs ? sum_al / runs : 0.0, vertices);
-  return failed > 0 || invalid > 0 ? 1 : 0;
+  return failed > 0 || invalid > 0 || (strict && flagged > 0) ? 1 : 0;
 }
