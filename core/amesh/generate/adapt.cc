@@ -126,6 +126,32 @@ Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx, double* estim
   return resource_exhausted(buf);
 }
 
+// The graded background, never coarser than the input metric: the intersection of the two at
+// each point. Gradation only refines at the vertices it grades, but between them the background
+// interpolates, and where the input metric varies faster than its mesh (a boundary layer's first
+// rows, a shock narrower than the coarse size, a layer discontinuous across a corner's
+// bisector) the interpolated field is coarser than the input: the mesh followed it there and
+// the report, which measures the input metric, found edges of 2-4 that its repair could not all
+// split (a comb of thin teeth with boundary layers on every wall: 72 edges above 2).
+class GradedField final : public MetricField {
+ public:
+  GradedField(std::shared_ptr<const MetricField> graded, const MetricField& input)
+      : graded_(std::move(graded)), input_(input) {}
+  Metric2 at(Vec2 p, LocateHint& hint) const override {
+    LocateHint inner{hint.inner, -1};
+    const Metric2 m = input_.at(p, inner);
+    hint.inner = inner.triangle;
+    return intersect(graded_->at(p, hint), m);
+  }
+  std::string describe() const override {
+    return "graded: " + graded_->describe() + ", at least " + input_.describe();
+  }
+
+ private:
+  std::shared_ptr<const MetricField> graded_;
+  const MetricField& input_;
+};
+
 // The metric scaled by s (sizes times s^-1/2). (The coarse run scales hmin and hmax alike.)
 class ScaledField final : public MetricField {
  public:
@@ -353,7 +379,8 @@ Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOption
     AMESH_RETURN_IF_ERROR(apply_gradation(pre.mesh, metrics, options.gradation));
     AMESH_ASSIGN_OR_RETURN(auto bg,
                            BackgroundField::create(std::move(pre.mesh), std::move(metrics)));
-    field = std::shared_ptr<const MetricField>(std::move(bg));
+    field = std::make_shared<GradedField>(std::shared_ptr<const MetricField>(std::move(bg)),
+                                          *input.metric);
     clock.lap("gradation");
   }
   gen::Context ctx(*field, options, progress, cancel);

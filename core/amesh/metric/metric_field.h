@@ -17,9 +17,12 @@
 
 namespace amesh {
 
-// Where the previous query was found (a background triangle); -1 = nowhere yet.
+// Where the previous query was found (a background triangle); -1 = nowhere yet. `inner` is the
+// same for a field that a composite field queries inside (the input metric under a graded
+// background), so that each keeps its own.
 struct LocateHint {
   std::int32_t triangle = -1;
+  std::int32_t inner = -1;
 };
 
 class MetricField {

@@ -548,7 +548,8 @@ TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
 // a first mesh's vertices and interpolated between them), which is coarser than the input across
 // a shock that mesh did not resolve; the report's repair measures and splits in the input metric,
 // the one the report measures. It measured in the graded field and found nothing to split: 12 of
-// the 48 meshes kept an edge above 2 (up to 3.9); now 1 (2.6).
+// the 48 meshes kept an edge above 2 (up to 3.9); then 1 (2.6); none since the generator follows
+// the graded field intersected with the input (never coarser than it): max 1.996.
 TEST(Adapt, ShocksNarrowerThanTheCoarseSizeWithAGradationKeepEdgesBelowTwo) {
   int runs = 0, long_edges = 0;
   for_each_thin_shock([&](const std::shared_ptr<test::FnField>& f) {
@@ -557,12 +558,14 @@ TEST(Adapt, ShocksNarrowerThanTheCoarseSizeWithAGradationKeepEdgesBelowTwo) {
     auto r = adapt({Domain::unit_square(), f}, opt);
     ASSERT_TRUE(r.has_value()) << r.status().to_string();
     EXPECT_TRUE(r->report.validity.ok) << r->report.validity.first_problem;
-    EXPECT_LE(r->report.edge_length.max, 2.7);
+    ::testing::Test::RecordProperty("graded_shock_" + std::to_string(runs) + "_max",
+                                    std::to_string(r->report.edge_length.max));
+    EXPECT_LE(r->report.edge_length.max, 2.0);
     if (r->report.edge_length.max > 2.0) ++long_edges;
     ++runs;
   });
   EXPECT_EQ(runs, 48);
-  EXPECT_LE(long_edges, 1);
+  EXPECT_EQ(long_edges, 0);
 }
 
 TEST(Adapt, CurvedShockTighterThanItsCurvatureAllowsKeepsEdgesBelowTwo) {
