@@ -128,27 +128,35 @@ Metric2 log_interpolate(const Metric2& a, const Metric2& b, double t) {
   return Metric2::exp(a.log() * (1.0 - t) + b.log() * t);
 }
 
+namespace {
+// Whether x - y is positive semidefinite (y's unit ball contains x's).
+bool contains_ball(const Sym2& x, const Sym2& y) {
+  const double a = x.a - y.a, b = x.b - y.b, c = x.c - y.c;
+  return a >= 0 && c >= 0 && a * c >= b * b;
+}
+// x * y * x for symmetric x, y (symmetric).
+Sym2 sandwich(const Sym2& x, const Sym2& y) {
+  const double p11 = x.a * y.a + x.b * y.b, p12 = x.a * y.b + x.b * y.c;  // (x y) row 1
+  const double p21 = x.b * y.a + x.c * y.b, p22 = x.b * y.b + x.c * y.c;  // (x y) row 2
+  return {p11 * x.a + p12 * x.b, 0.5 * ((p11 * x.b + p12 * x.c) + (p21 * x.a + p22 * x.b)),
+          p21 * x.b + p22 * x.c};
+}
+}  // namespace
+
 Metric2 intersect(const Metric2& a, const Metric2& b) {
-  // With S = A^{-1/2}: C = S B S, C = Q diag(mu) Q^T; result = A^{1/2} Q diag(max(1, mu)) Q^T
-  // A^{1/2}.
-  const SymEigen ea = eigen_sym(a.sym());
-  const double s1 = std::sqrt(ea.lambda1), s2 = std::sqrt(ea.lambda2);
-  const Sym2 half = from_eigen_sym(s1, s2, ea.phi);                  // A^{1/2}
-  const Sym2 inv_half = from_eigen_sym(1.0 / s1, 1.0 / s2, ea.phi);  // A^{-1/2}
-  auto mul = [](const Sym2& x, const Sym2& y) {                      // x*y (general 2x2, row-major)
-    return Eigen::Matrix2d{{x.a * y.a + x.b * y.b, x.a * y.b + x.b * y.c},
-                           {x.b * y.a + x.c * y.b, x.b * y.b + x.c * y.c}};
-  };
-  const Eigen::Matrix2d sb = mul(inv_half, b.sym());
-  const Eigen::Matrix2d is{{inv_half.a, inv_half.b}, {inv_half.b, inv_half.c}};
-  Eigen::Matrix2d c = sb * is;
-  const Sym2 cs{c(0, 0), 0.5 * (c(0, 1) + c(1, 0)), c(1, 1)};
-  const SymEigen ec = eigen_sym(cs);
-  const Sym2 d = from_eigen_sym(std::max(1.0, ec.lambda1), std::max(1.0, ec.lambda2), ec.phi);
-  const Eigen::Matrix2d h{{half.a, half.b}, {half.b, half.c}};
-  const Eigen::Matrix2d dm{{d.a, d.b}, {d.b, d.c}};
-  const Eigen::Matrix2d r = h * dm * h;
-  return {r(0, 0), 0.5 * (r(0, 1) + r(1, 0)), r(1, 1)};
+  // Nested unit balls: the inner one (the common case where one metric is finer everywhere, as
+  // a graded field mostly is than its input).
+  if (contains_ball(a.sym(), b.sym())) return a;
+  if (contains_ball(b.sym(), a.sym())) return b;
+  // With S = A^{-1/2}: C = S B S = Q diag(mu) Q^T; result = A^{1/2} Q diag(max(1, mu)) Q^T A^{1/2}.
+  // Angle-free (sym2_spectral.h): the square roots and the clipped C from projectors.
+  const SymSpectral sa = sym_spectral(a.sym());
+  const double s1 = std::sqrt(std::max(sa.l1, 0.0)), s2 = std::sqrt(std::max(sa.l2, 0.0));
+  const Sym2 half = spectral_apply(sa, s1, s2);                  // A^{1/2}
+  const Sym2 inv_half = spectral_apply(sa, 1.0 / s1, 1.0 / s2);  // A^{-1/2}
+  const SymSpectral sc = sym_spectral(sandwich(inv_half, b.sym()));
+  const Sym2 d = spectral_apply(sc, std::max(1.0, sc.l1), std::max(1.0, sc.l2));
+  return Metric2::from_sym(sandwich(half, d));
 }
 
 double edge_length_geometric(Vec2 e, const Metric2& m_start, const Metric2& m_end) {
