@@ -295,11 +295,14 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
     // with a gradation, where the graded field (interpolated between the vertices of the mesh
     // it was graded on) is coarser than the input metric, an edge long in the input metric is
     // short in the field the generator followed (the solver loop of docs/solver.md: 1-2 edges
-    // of 2.0-2.4 in every mesh from 17k vertices on).
+    // of 2.0-2.4 in every mesh from 17k vertices on). Up to 12 rounds of splits per pass
+    // (after the first, only around the points just inserted): a fine zone that the 8-point
+    // measure places badly takes several splits near one end (a circular shock past a star's
+    // spike in amesh_stress: 3.79 with 4 rounds, 1.84 with 12).
     if (result.report.edge_length.max > 2.0) {
       ctx.progress("report", 0.5, tri.num_vertices());
       for (int pass = 0; pass < 2 && result.report.edge_length.max > 2.0; ++pass) {
-        if (gen::repair_long_edges(tri, report_ctx, stats, nullptr, 4,
+        if (gen::repair_long_edges(tri, report_ctx, stats, nullptr, 12,
                                    &result.report.edge_length.longer_than_2) == 0)
           break;
         stats.flips += gen::flip_long_edges(tri, report_ctx, 4);
