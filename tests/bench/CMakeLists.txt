@@ -10,8 +10,8 @@ amesh_warnings(amesh_stress)
 # stress_sweep: 60 random domain/metric cases (README "Benchmarks"), a few seconds, and
 # stress_sweep_shapes: 40 of the other domains (airfoils, wedges, stars, disks, narrow gaps,
 # combs); each fails when a run errors, a mesh is invalid or has an edge above 2 in the metric
-# (seeds 0-999: none of the first set, 1 of the other, seed 507: a circular shock whose
-# tangential size leaves its core by ~9 normal sizes within one element).
+# (seeds 0-999: 1 of the first set, seed 943, crossing shocks in an L-shape at 2.06; none of
+# the other).
 add_test(NAME stress_sweep COMMAND amesh_stress --seeds 60 --strict)
 add_test(NAME stress_sweep_shapes COMMAND amesh_stress --shapes more --seeds 40 --strict)
 set_tests_properties(stress_sweep stress_sweep_shapes PROPERTIES TIMEOUT 300)
