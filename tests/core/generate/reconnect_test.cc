@@ -166,20 +166,19 @@ TEST(Reconnect, NeverFlipsBackOnRandomQuads) {
 // the unit circle under M^-1/2), radii perturbed by up to 1e-6 — the band where the Delaunay
 // test is close to a tie and the min-max angle rule takes over.
 //
-// BUG (core/amesh/generate/reconnect.cc, should_flip / incircle_metric): the in-circle value
-// is normalised by the largest squared metric distance from the quad's vertex `a`, and `a` is
-// a different vertex for each side of the edge and after the flip. So near a tie (|ic| ~ kTie
-// = 1e-6) the two triangles of one edge disagree (should_flip(t, j) != should_flip(u, k)) and
-// an edge just flipped is flipped back by the min-max rule. Observed here: 46 of 2000 quads
-// disagree, 59 of 1016 flipped quads flip back. Example (one metric at all 4 vertices):
+// Once a bug (core/amesh/generate/reconnect.cc, should_flip / incircle_metric): the in-circle
+// value was normalised by the largest squared metric distance from the quad's vertex `a`, and
+// `a` is a different vertex for each side of the edge and after the flip. So near a tie (|ic| ~
+// kTie = 1e-6) the two triangles of one edge disagreed (should_flip(t, j) != should_flip(u, k))
+// and an edge just flipped was flipped back by the min-max rule: 46 of 2000 quads disagreed, 59
+// of 1016 flipped quads flipped back. Example (one metric at all 4 vertices):
 // q = (-1.869989429151957, -0.95870865136354666) (-0.4407579705203758, -1.0775527289658129)
 // (-0.3130514638036398, -1.0309615399227863) (1.1848825667570693, -0.14951137670862419),
 // M = (0.54796807277012582, -0.572996127526754, 1.2383027213338473): ic = 4.9e-6 from t0 but
-// 9.0e-7 (a tie) from t1; after the flip -4.0e-6 and -9.0e-7 (a tie: min-max flips back).
-// Fix checked on a copy of reconnect.cc (all Reconnect tests pass): normalise by a product
-// that does not depend on the labelling, both diagonals,
-//     scale = m.length2(c - b) * dd;  return -det * m.sqrt_det() / (scale + 1e-300);
-// which makes the value exactly antisymmetric under the flip.
+// 9.0e-7 (a tie) from t1; after the flip -4.0e-6 and -9.0e-7 (a tie: min-max flipped back).
+// Fixed: the scale is the product of the two squared diagonals, |c - b|^2 |d - a|^2 in the
+// metric, which does not depend on the labelling, so the value is exactly antisymmetric under
+// the flip (incircle_metric() now compares its square with the tie's, the same decision).
 TEST(Reconnect, NeverFlipsBackOnNearlyCocircularQuads) {
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> u01(0, 1);
