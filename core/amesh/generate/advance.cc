@@ -941,10 +941,18 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         double l = long_by_vertices ? vertex_edge_length(tri, a, b) : 0.0;
         const std::uint64_t key = edge_key(std::min(a, b), std::max(a, b));
         if (measure && !long_by_vertices && (!measured || measured->insert(key))) {
-          // A fine zone between the vertices is invisible to their metrics: measure the edge.
+          // A fine zone between the vertices is invisible to their metrics: measure the edge,
+          // at its thirds with the vertex metrics at its ends (Simpson's 3/8 rule). The gaps
+          // between samples are a third of the edge, as between 4-point Gauss's (0.07, 0.33,
+          // 0.67, 0.93) with the ends known, at half the evaluations: a tenth of the run on chi
+          // at 850k vertices. (The midpoint alone, gaps of a half, jumped a thin circular shock
+          // in the stress sweep.)
           LocateHint h = tri.hint[a];
-          const double l4 = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4);
-          // The repair's first screen of this edge would measure the same.
+          const Vec2 pa = tri.xy[a];
+          const double l1 = metric_length(ctx.field().at(pa + ends.e * (1.0 / 3.0), h), ends.e);
+          const double l2 = metric_length(ctx.field().at(pa + ends.e * (2.0 / 3.0), h), ends.e);
+          const double l4 = (ends.la + 3.0 * (l1 + l2) + ends.lb) * 0.125;
+          // Below the repair's first screen: that screen (four points) is not taken again.
           if (measured && l4 < kRepairScreen) measured->mark(key);  // screened
           l = std::max(l, l4);
         }
@@ -1144,7 +1152,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
         }
         // Four points first (two missed a fine zone between them): an edge that far below the
         // threshold there is not measured again. (The fill's measure, when it took one below
-        // the screen, is that of these four points.)
+        // the screen, stands for these four points: samples as far apart, the ends known.)
         if (measured && measured->marked(edge_key(std::min(a, b), std::max(a, b)))) continue;
         if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4) < kRepairScreen) continue;
         const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
