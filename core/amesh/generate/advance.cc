@@ -817,6 +817,21 @@ Index remove_scaffold(Tri& tri, Context& ctx, AdvanceStats& stats) {
   return kept;
 }
 
+namespace {
+
+// The edge a -> a + ends.e measured at its thirds, with the vertex metrics at its ends (Simpson's
+// 3/8 rule): samples a third of the edge apart, as 4-point Gauss's (0.07, 0.33, 0.67, 0.93) are
+// with the ends known, at half the field evaluations (a tenth of the run on chi at 850k
+// vertices). The midpoint alone, samples half the edge apart, jumped a thin circular shock in
+// the stress sweep.
+double screen_length(const Context& ctx, Vec2 pa, const EdgeEnds& ends, LocateHint& h) {
+  const double l1 = metric_length(ctx.field().at(pa + ends.e * (1.0 / 3.0), h), ends.e);
+  const double l2 = metric_length(ctx.field().at(pa + ends.e * (2.0 / 3.0), h), ends.e);
+  return (ends.la + 3.0 * (l1 + l2) + ends.lb) * 0.125;
+}
+
+}  // namespace
+
 Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<Index>* inserted,
                        bool measure_hidden, KeySet* measured, Index since,
                        std::vector<std::uint64_t>* checked) {
@@ -941,18 +956,10 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         double l = long_by_vertices ? vertex_edge_length(tri, a, b) : 0.0;
         const std::uint64_t key = edge_key(std::min(a, b), std::max(a, b));
         if (measure && !long_by_vertices && (!measured || measured->insert(key))) {
-          // A fine zone between the vertices is invisible to their metrics: measure the edge,
-          // at its thirds with the vertex metrics at its ends (Simpson's 3/8 rule). The gaps
-          // between samples are a third of the edge, as between 4-point Gauss's (0.07, 0.33,
-          // 0.67, 0.93) with the ends known, at half the evaluations: a tenth of the run on chi
-          // at 850k vertices. (The midpoint alone, gaps of a half, jumped a thin circular shock
-          // in the stress sweep.)
+          // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
-          const Vec2 pa = tri.xy[a];
-          const double l1 = metric_length(ctx.field().at(pa + ends.e * (1.0 / 3.0), h), ends.e);
-          const double l2 = metric_length(ctx.field().at(pa + ends.e * (2.0 / 3.0), h), ends.e);
-          const double l4 = (ends.la + 3.0 * (l1 + l2) + ends.lb) * 0.125;
-          // Below the repair's first screen: that screen (four points) is not taken again.
+          const double l4 = screen_length(ctx, tri.xy[a], ends, h);
+          // Below the repair's first screen: that screen (the same measure) is not taken again.
           if (measured && l4 < kRepairScreen) measured->mark(key);  // screened
           l = std::max(l, l4);
         }
@@ -1150,11 +1157,11 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
           if (!ends.longer(0.8)) continue;
           if (measured && measured->contains(edge_key(std::min(a, b), std::max(a, b)))) continue;
         }
-        // Four points first (two missed a fine zone between them): an edge that far below the
-        // threshold there is not measured again. (The fill's measure, when it took one below
-        // the screen, stands for these four points: samples as far apart, the ends known.)
+        // The screen first (the 2-point Gauss rule, samples 0.58 of the edge apart, missed a
+        // fine zone between them): an edge that far below the threshold there is not measured
+        // again. (The fill's measure, when it took one below the screen, was the same.)
         if (measured && measured->marked(edge_key(std::min(a, b), std::max(a, b)))) continue;
-        if (edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 4) < kRepairScreen) continue;
+        if (screen_length(ctx, tri.xy[a], ends, h) < kRepairScreen) continue;
         const double l = edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
         if (l > kRepairLong) longs.push_back({l, a, b});
       }

@@ -227,8 +227,9 @@ class KeySet {
 inline constexpr double kFillSplit = 1.7;
 
 // repair_long_edges() splits the edges measured (8-point quadrature) above kRepairLong; an edge
-// whose 4-point measure is below kRepairScreen is not measured at 8 points (the fill marks, in
-// the set of measured edges, those whose 4-point measure it took below kRepairScreen).
+// whose screen (the field at its thirds, the vertex metrics at its ends) is below kRepairScreen
+// is not measured at 8 points (the fill marks, in the set of measured edges, those whose screen
+// it took below kRepairScreen).
 inline constexpr double kRepairLong = 1.9;  // below the report's 2.0, with room for its rounding
 inline constexpr double kRepairScreen = 0.75 * kRepairLong;
 
