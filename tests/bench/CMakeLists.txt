@@ -10,11 +10,13 @@ amesh_warnings(amesh_stress)
 # stress_sweep: 60 random domain/metric cases (README "Benchmarks"), a few seconds, and
 # stress_sweep_shapes: 40 of the other domains (airfoils, wedges, stars, disks, narrow gaps,
 # combs); each fails when a run errors, a mesh is invalid or has an edge above 2 in the metric
-# (seeds 0-999: 1 of the first set, seed 943, crossing shocks in an L-shape at 2.06; none of
-# the other).
+# (seeds 0-999 of either set: none). stress_thin_shock: seed 749, a circular shock 0.004 wide
+# past two holes in a mesh of ~240 vertices, which cheaper samplings jumped (the fill's screen
+# at the edge's middle only, 3.62; steps measured at their quarters only, 3.71).
 add_test(NAME stress_sweep COMMAND amesh_stress --seeds 60 --strict)
 add_test(NAME stress_sweep_shapes COMMAND amesh_stress --shapes more --seeds 40 --strict)
-set_tests_properties(stress_sweep stress_sweep_shapes PROPERTIES TIMEOUT 300)
+add_test(NAME stress_thin_shock COMMAND amesh_stress --first 749 --seeds 1 --strict)
+set_tests_properties(stress_sweep stress_sweep_shapes stress_thin_shock PROPERTIES TIMEOUT 300)
 
 # bench_smoke (label "bench", opt-in: runs with AMESH_BENCH_TESTS=1, else skipped) keeps the
 # bench from rotting: one small case table (diag from the background, AP aligned, triangles and
