@@ -230,8 +230,12 @@ inline constexpr double kFillSplit = 1.7;
 // whose screen (the field at its thirds, the vertex metrics at its ends) is below kRepairScreen
 // is not measured at 8 points (the fill marks, in the set of measured edges, those whose screen
 // it took below kRepairScreen).
+// At 0.75 kRepairLong, 7% of chi's edges at 850k vertices (screens 1.43-1.7, the fill splitting
+// above 1.7) were measured at 8 points: 1.7 of the run's 25 field evaluations per vertex. At
+// 0.85 the meshes of the paper's cases and of chi x4-x64 are the same bit for bit (x256: the
+// same vertex count), and the stress sweeps flag the same cases.
 inline constexpr double kRepairLong = 1.9;  // below the report's 2.0, with room for its rounding
-inline constexpr double kRepairScreen = 0.75 * kRepairLong;
+inline constexpr double kRepairScreen = 0.85 * kRepairLong;
 
 // The scaffold: interior points spaced several unit lengths apart (the vertices of a mesh of
 // the metric scaled down), inserted before the front starts, so that the triangles ahead of a
