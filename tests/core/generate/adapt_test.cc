@@ -521,10 +521,12 @@ void for_each_thin_shock(const F& run) {
 
 // Straight shocks narrower than the coarse size (Gaussian core of half-width w = 2-4e-3 with a
 // normal size of 1-3e-3, 0.08 elsewhere), across the square at four angles: the placement's walks
-// and the fill's 4-point measures sample them every ~5e-3 and miss some, while the report (as
+// and the fill's screens sample them every ~5e-3 and miss some, while the report (as
 // evaluate.py) measures each edge at 8 points. Observed over these 48 runs before the report's
 // recheck and the boundary's 8-point check of its chords: 31 with an edge above 2 (up to 10.8; a
-// boundary chord 3.19); after: none (max 1.98).
+// boundary chord 3.19); after: none (max 1.98). Without the report (compute_report = false, so
+// without its repair) 30 of them kept an edge above 2 with 4-point screens (up to 10.8), 36 with
+// the screens at the edges' thirds (up to 7.6); with a gradation of 1.5, 4 (5.5) and 5 (3.6).
 TEST(Adapt, ShocksNarrowerThanTheCoarseSizeKeepEdgesBelowTwo) {
   int runs = 0;
   for_each_thin_shock([&](const std::shared_ptr<test::FnField>& f) {
