@@ -154,14 +154,17 @@ namespace {
 
 class Inserter {
  public:
-  // The per-triangle and per-vertex marks grow with the mesh within the room reserved for it
-  // (adapt() reserves the estimated mesh): no copies as they grow.
-  Inserter(Tri& tri, Context& ctx, AdvanceStats& stats) : tri_(tri), ctx_(ctx), stats_(stats) {
-    mark_.reserve(tri.v.capacity());
-    vstamp_.reserve(tri.xy.capacity());
-    advise_huge_pages(mark_);
-    advise_huge_pages(vstamp_);
-  }
+  // The per-triangle and per-vertex marks are the mesh's (Tri::near_marks, shared by the
+  // stages' Inserters); they grow with it within the room reserved for it (adapt() reserves the
+  // estimated mesh): no copies as they grow.
+  Inserter(Tri& tri, Context& ctx, AdvanceStats& stats)
+      : tri_(tri),
+        ctx_(ctx),
+        stats_(stats),
+        mark_(tri.near_marks.tri),
+        stamp_(tri.near_marks.tri_stamp),
+        vstamp_(tri.near_marks.vertex),
+        vcall_(tri.near_marks.vertex_stamp) {}
 
   // Tries to insert p (walk from start triangle). Returns the new vertex or kNone.
   // Closer than `too_close` to a vertex, or than `edge_close` to a boundary edge (in the metric)
@@ -395,10 +398,10 @@ class Inserter {
   std::vector<Index> visited_;
   std::vector<Index> scaffold_hit_;  // scaffold vertices met by the last too_near()
   std::vector<Index> changed_;
-  std::vector<std::uint32_t> mark_;  // too_near(): triangle visited in flood number stamp_
-  std::uint32_t stamp_ = 0;
-  std::vector<std::uint32_t> vstamp_;  // too_near(): vertex measured in call number vcall_
-  std::uint32_t vcall_ = 0;
+  std::vector<std::uint32_t>& mark_;  // too_near(): triangle visited in flood number stamp_
+  std::uint32_t& stamp_;
+  std::vector<std::uint32_t>& vstamp_;  // too_near(): vertex measured in call number vcall_
+  std::uint32_t& vcall_;
 };
 
 // A live triangle with the edge {a, b} (found in a's ring, which `ring` is left holding), or

@@ -18,6 +18,10 @@ void Tri::reserve(std::size_t vertices, std::size_t triangles) {
   nbr.reserve(triangles);
   ref.reserve(triangles);
   alive.reserve(triangles);
+  near_marks.tri.reserve(triangles);
+  near_marks.vertex.reserve(vertices);
+  advise_huge_pages(near_marks.tri);
+  advise_huge_pages(near_marks.vertex);
   advise_huge_pages(xy);
   advise_huge_pages(met);
   advise_huge_pages(lm);
