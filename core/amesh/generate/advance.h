@@ -68,8 +68,8 @@ class AdvanceScratch {
   // otherwise remembers d (up to two directions per vertex) and returns true.
   bool seen_or_add(Index x, Vec2 d, double same) {
     const auto i = static_cast<std::size_t>(x);
-    if (i >= tag_.size()) {
-      tag_.resize(i + 1 + i / 2, 0);
+    if (i >= tag_.size()) {  // a little ahead (set_born's step): these pages are zeroed as grown
+      tag_.resize(i + i / 8 + 16, 0);
       d_.resize(tag_.size());
     }
     std::uint32_t n = tag_[i] >> 2 == call_ ? tag_[i] & 3 : 0;
