@@ -961,10 +961,10 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         if (measure && !long_by_vertices && (!measured || measured->insert(key))) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
-          const double l4 = screen_length(ctx, tri.xy[a], ends, h);
+          const double ls = screen_length(ctx, tri.xy[a], ends, h);
           // Below the repair's first screen: that screen (the same measure) is not taken again.
-          if (measured && l4 < kRepairScreen) measured->mark(key);  // screened
-          l = std::max(l, l4);
+          if (measured && ls < kRepairScreen) measured->mark(key);  // screened
+          l = std::max(l, ls);
         }
         if (l > kFillSplit) longs.push_back({l, a, b});
       }
