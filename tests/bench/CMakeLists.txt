@@ -5,6 +5,8 @@ target_link_libraries(amesh_bench PRIVATE amesh::core CLI11::CLI11)
 amesh_warnings(amesh_bench)
 add_executable(amesh_stress amesh_stress.cc)
 target_link_libraries(amesh_stress PRIVATE amesh::core CLI11::CLI11)
+# The generator suites' helpers (metric fields from a lambda, the nearest wall).
+target_include_directories(amesh_stress PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/generate)
 amesh_warnings(amesh_stress)
 
 # stress_sweep: 60 random domain/metric cases (README "Benchmarks"), a few seconds, and

@@ -47,22 +47,12 @@
 #include "amesh/metric/analytic_field.h"
 #include "amesh/metric/background_field.h"
 #include "amesh/metric/metric_field.h"
+#include "gen_test_util.h"
 
 namespace {
 
 using namespace amesh;
 constexpr double kPi = std::numbers::pi;
-
-class FnField final : public MetricField {
- public:
-  explicit FnField(std::function<Metric2(Vec2)> f) : f_(std::move(f)) {}
-  Metric2 at(Vec2 p, LocateHint&) const override { return f_(p); }
-  using MetricField::at;
-  std::string describe() const override { return "stress"; }
-
- private:
-  std::function<Metric2(Vec2)> f_;
-};
 
 // Size hn along the unit normal n, ht across it.
 Metric2 aniso(Vec2 n, double hn, double ht) {
@@ -88,25 +78,6 @@ struct Case {
   std::string domain_name, metric_name;
   std::shared_ptr<const MetricField> field;
 };
-
-// Distance from p to the nearest segment of the loops and that segment's unit normal towards p
-// (the segment's own normal on it).
-double wall_distance(const std::vector<std::vector<Vec2>>& loops, Vec2 p, Vec2* n) {
-  double best = INFINITY;
-  for (const auto& l : loops) {
-    for (std::size_t k = 0; k < l.size(); ++k) {
-      const Vec2 a = l[k], e = l[(k + 1) % l.size()] - a;
-      const double t = std::clamp(dot(p - a, e) / dot(e, e), 0.0, 1.0);
-      const Vec2 off = p - (a + e * t);
-      const double d = norm(off);
-      if (d < best) {
-        best = d;
-        *n = d > 1e-12 ? off * (1 / d) : normalized(Vec2{-e.y, e.x});
-      }
-    }
-  }
-  return best;
-}
 
 BoundaryLoop naca(double thick, double aoa, int n) {
   BoundaryLoop l;
@@ -281,7 +252,7 @@ Case make_case(int seed, int kind_override, bool more) {
     f = [=](Vec2 p) {
       double best = INFINITY;
       Vec2 n{0, 1};
-      if (!walls.empty()) best = wall_distance(walls, p, &n);
+      if (!walls.empty()) best = test::nearest_wall(walls, p, &n);
       for (const auto& h : holes) {
         const Vec2 q = p - h.first;
         const double r = std::max(norm(q), 1e-12), d = std::max(0.0, r - h.second);
@@ -330,7 +301,7 @@ Case make_case(int seed, int kind_override, bool more) {
     std::snprintf(buf, sizeof buf, "xshock hn %.1e w %.3f", hn, w);
   }
   c.metric_name = buf;
-  c.field = std::make_shared<FnField>(std::move(f));
+  c.field = std::make_shared<test::FnField>(std::move(f), "stress");
   return c;
 }
 

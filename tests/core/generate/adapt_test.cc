@@ -696,20 +696,10 @@ TEST(Adapt, BoundaryLayerAroundAnAirfoil) {
     const double y = i == 0 ? 0.0 : (th < kPi ? yt : -yt);
     wing.points.push_back({ca * x + sa * y, -sa * x + ca * y});
   }
-  const std::vector<Vec2> w = wing.points;
+  const std::vector<std::vector<Vec2>> w = {wing.points};
   auto f = std::make_shared<test::FnField>([w](Vec2 p) {
-    double best = 1e300;
     Vec2 nrm{0, 1};
-    for (std::size_t k = 0; k < w.size(); ++k) {
-      const Vec2 a = w[k], e = w[(k + 1) % w.size()] - a;
-      const double t = std::clamp(dot(p - a, e) / dot(e, e), 0.0, 1.0);
-      const Vec2 off = p - (a + e * t);
-      const double dist = norm(off);
-      if (dist < best) {
-        best = dist;
-        nrm = dist > 1e-12 ? off * (1 / dist) : normalized(Vec2{-e.y, e.x});
-      }
-    }
+    const double best = test::nearest_wall(w, p, &nrm);
     const double ht = std::min(0.1, 0.01 + 0.5 * best);
     const double hn = std::min(ht, 1e-4 + 0.25 * best);
     const Vec2 t{-nrm.y, nrm.x};
@@ -748,7 +738,7 @@ TEST(Adapt, BoundaryLayerAroundAnAirfoil) {
     EXPECT_LE(q.angles.pct_gt160, 1.5);
     EXPECT_GE(q.alignment.pct_within_10deg, 80.0);
     // The trailing edge (a corner by its angle) is a vertex of the mesh.
-    EXPECT_NE(std::find(res.mesh.xy.begin(), res.mesh.xy.end(), w[0]), res.mesh.xy.end());
+    EXPECT_NE(std::find(res.mesh.xy.begin(), res.mesh.xy.end(), wing.points[0]), res.mesh.xy.end());
   }
 }
 

@@ -2,8 +2,8 @@
 //
 // Helpers shared by the generator's test suites: a Context with its callbacks kept alive,
 // metric fields defined by a lambda, polygon area / point-in-polygon / point-to-segment
-// distance, a BoundaryPoints built by hand from loops (for the initial triangulation), and a
-// fixture mesh as a Tri (grid_tri).
+// distance / distance to the nearest wall, a BoundaryPoints built by hand from loops (for the
+// initial triangulation), and a fixture mesh as a Tri (grid_tri).
 //
 //   auto field = std::make_shared<amesh::test::FnField>(
 //       [](amesh::Vec2) { return amesh::Metric2::isotropic(0.1); });
@@ -11,6 +11,7 @@
 //   auto bp = amesh::gen::discretize_boundary(amesh::Domain::unit_square(), c.ctx);
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -103,6 +104,26 @@ inline double domain_perimeter(const Domain& d) {
 
 inline double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
   return norm(p - geometry::closest_point_on_segment(a, b, p));
+}
+
+// Distance from p to the nearest segment of the closed polylines `loops`, and in *n that
+// segment's unit normal towards p (its left normal when p lies on it): the wall distance of the
+// boundary-layer metrics.
+inline double nearest_wall(const std::vector<std::vector<Vec2>>& loops, Vec2 p, Vec2* n) {
+  double best = INFINITY;
+  for (const auto& l : loops) {
+    for (std::size_t k = 0; k < l.size(); ++k) {
+      const Vec2 a = l[k], e = l[(k + 1) % l.size()] - a;
+      const double t = std::clamp(dot(p - a, e) / dot(e, e), 0.0, 1.0);
+      const Vec2 off = p - (a + e * t);
+      const double d = norm(off);
+      if (d < best) {
+        best = d;
+        *n = d > 1e-12 ? off * (1 / d) : normalized(Vec2{-e.y, e.x});
+      }
+    }
+  }
+  return best;
 }
 
 // The (loop, edge) of the domain segment that holds both p and q within tol, or {-1, -1}.
