@@ -6,4 +6,5 @@ target_sources(amesh_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/sampled_background.cc
   ${CMAKE_CURRENT_LIST_DIR}/background_field.cc
   ${CMAKE_CURRENT_LIST_DIR}/hessian.cc
-  ${CMAKE_CURRENT_LIST_DIR}/gradation.cc)
+  ${CMAKE_CURRENT_LIST_DIR}/gradation.cc
+  ${CMAKE_CURRENT_LIST_DIR}/bend_limit.cc)
