@@ -16,6 +16,7 @@
 #include "amesh/generate/reconnect.h"
 #include "amesh/generate/smooth.h"
 #include "amesh/metric/background_field.h"
+#include "amesh/metric/bend_limit.h"
 #include "amesh/metric/gradation.h"
 
 namespace amesh {
@@ -187,6 +188,7 @@ Status build_scaffold(const AdaptInput& input, const AdaptOptions& options, gen:
   o.compute_report = false;
   o.quad_dominant = false;
   o.smoothing = false;
+  o.bend_limit = false;  // its vertices only guide the front's walks, and are removed
   o.hmin = options.hmin * kScaffoldScale;
   o.hmax = options.hmax * kScaffoldScale;
   const CancelFn cancel = [&ctx] { return ctx.cancelled(1); };
@@ -206,10 +208,25 @@ Status build_scaffold(const AdaptInput& input, const AdaptOptions& options, gen:
 Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Context& ctx,
                 gen::Context& report_ctx, AdaptResult& result, StageClock& clock) {
   ctx.progress("boundary", 0.0, 0);
-  AMESH_ASSIGN_OR_RETURN(gen::BoundaryPoints bp, gen::discretize_boundary(input.domain, ctx));
+  gen::BoundaryPoints bp;
+  {  // The boundary in the bend-capped metric at every point it measures (a boundary layer on a
+     // curved wall: the wall's spacing is the layer's long size).
+    const gen::Context::BendScope bend(ctx,
+                                       options.bend_limit ? gen::Context::kBendEverywhere : 0.0);
+    AMESH_ASSIGN_OR_RETURN(bp, gen::discretize_boundary(input.domain, ctx));
+  }
   clock.lap("boundary");
   ctx.progress("triangulate", 0.0, static_cast<std::int64_t>(bp.xy.size()));
   AMESH_ASSIGN_OR_RETURN(gen::Tri tri, gen::initial_triangulation(bp, ctx));
+  if (options.bend_limit) {  // the boundary vertices' turn rates, for the steps from them
+    for (Index x = 0; x < tri.num_vertices(); ++x) {
+      if (tri.vflag[x] & gen::kVBox) continue;
+      LocateHint h = tri.hint[x];
+      float rate = 0;
+      (void)ctx.vertex_metric(tri.xy[x], ctx.raw_metric(tri.xy[x], h), h, &rate);
+      tri.set_bend(x, rate);
+    }
+  }
   double complexity = 0;
   AMESH_RETURN_IF_ERROR(refuse_far_too_fine(tri, ctx, &complexity));
   clock.lap("triangulate");

@@ -51,6 +51,11 @@ struct AdaptOptions {
   // the domain (about the vertex count of a unit mesh) is clearly above twice this.
   std::int64_t max_vertices = 50'000'000;
   double corner_angle_deg = 30.0;  // boundary turns sharper than this become corners
+  // Cap the metric's long size where its directions turn fast (a curved shock or boundary layer
+  // whose long size is more than ~2 sqrt(radius x fine size): no straight-sided mesh is unit
+  // there, and the fronts break up): h2 <= 1.75 sqrt(R h1) (amesh/metric/bend_limit.h). Costs
+  // two evaluations of the field per vertex; metrics from a Hessian rarely need it.
+  bool bend_limit = true;
   // Fill AdaptResult::report. The report measures every edge as evaluate.py does (8-point
   // Gauss); edges it finds longer than 2 (across a zone finer than the generator's own
   // measures sample) are split then and the mesh reported again. Without the report that last

@@ -183,12 +183,15 @@ class Inserter {
       return kNone;
     }
     LocateHint h = hint_seed;
-    const Metric2 mp = ctx_.metric(p, h);
-    if (too_near(p, mp, w.tri, too_close, edge_close)) {
+    const Metric2 m0 = ctx_.raw_metric(p, h);
+    if (too_near(p, ctx_.capped(m0), w.tri, too_close, edge_close)) {
       ++stats_.rejected_close;
       return kNone;
     }
+    float rate = 0;
+    const Metric2 mp = ctx_.vertex_metric(p, m0, h, &rate);
     const Index x = tri_.add_vertex(p, mp, h, 0);
+    tri_.set_bend(x, rate);
     stack_.clear();
     tri_.split_at(w, x, stack_);
     stats_.flips += reconnect_from(tri_, stack_, 256);
@@ -258,7 +261,8 @@ class Inserter {
     tri_.ring(x, ring_);
     if (ring_.size() < 3) return false;
     LocateHint h = tri_.hint[x];
-    const Metric2 mq = ctx_.metric(q, h);
+    float rate = 0;
+    const Metric2 mq = ctx_.vertex_metric(q, ctx_.raw_metric(q, h), h, &rate);
     for (Index t : ring_) {
       const int i = tri_.vertex_index(t, x);
       const Vec2 a = tri_.xy[tri_.v[t][next3(i)]], b = tri_.xy[tri_.v[t][prev3(i)]];
@@ -273,6 +277,7 @@ class Inserter {
     }
     tri_.xy[x] = q;
     tri_.met[x] = mq;
+    tri_.set_bend(x, rate);
     tri_.lm[x] = mq.log();
     tri_.hint[x] = h;
     stack_.clear();
@@ -596,6 +601,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
         const Vec2 mid = (pa + pb) * 0.5;
         const Metric2 mm = Metric2::exp((tri.lm[f.a] + tri.lm[f.b]) * 0.5);
         LocateHint h = tri.hint[f.a];
+        const Context::BendScope bend(ctx, std::max(tri.bend_at(f.a), tri.bend_at(f.b)));
         Placement1 pl = place_point(ctx, mid, mm, h, n, std::sqrt(3.0) / 2.0, opt.aligned);
         cands.push_back({pl.p, kNone, t});
       }
@@ -638,6 +644,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
                                       opt.aligned ? 0.999 : kSameNormal))
             continue;
           LocateHint h = tri.hint[src];
+          const Context::BendScope bend(ctx, tri.bend_at(src));
           Placement1 pl = place_point(ctx, tri.xy[src], tri.met[src], tri.lm[src], h,
                                       normalized(nsum), 1.0, opt.aligned);
           cands.push_back({pl.p, src, requests[k].t, 1, true});
@@ -695,6 +702,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       if (!tri.alive[start]) start = c.source != kNone ? tri.vt[c.source] : 0;
       if (c.source != kNone) start = tri.vt[c.source];
       const LocateHint hs = c.source != kNone ? tri.hint[c.source] : LocateHint{};
+      const Context::BendScope bend(ctx, c.source != kNone ? tri.bend_at(c.source) : 0.0f);
       const Index x = ins.try_insert(c.p, start, hs, kTooClose);
       if (x != kNone) {
         fresh.push_back(x);
@@ -828,8 +836,8 @@ namespace {
 // vertices). The midpoint alone, samples half the edge apart, jumped a thin circular shock in
 // the stress sweep.
 double screen_length(const Context& ctx, Vec2 pa, const EdgeEnds& ends, LocateHint& h) {
-  const double l1 = metric_length(ctx.field().at(pa + ends.e * (1.0 / 3.0), h), ends.e);
-  const double l2 = metric_length(ctx.field().at(pa + ends.e * (2.0 / 3.0), h), ends.e);
+  const double l1 = metric_length(ctx.capped(ctx.field().at(pa + ends.e * (1.0 / 3.0), h)), ends.e);
+  const double l2 = metric_length(ctx.capped(ctx.field().at(pa + ends.e * (2.0 / 3.0), h)), ends.e);
   return (ends.la + 3.0 * (l1 + l2) + ends.lb) * 0.125;
 }
 
@@ -926,6 +934,8 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         const auto& v = tri.v[t];
         const Vec2 c = (tri.xy[v[0]] + tri.xy[v[1]] + tri.xy[v[2]]) * (1.0 / 3.0);
         LocateHint h = tri.hint[v[0]];
+        const Context::BendScope bend(
+            ctx, std::max({tri.bend_at(v[0]), tri.bend_at(v[1]), tri.bend_at(v[2])}));
         const Metric2 mc = ctx.metric(c, h);
         double worst = 0, shortest = INFINITY, nearest = INFINITY;
         for (int j = 0; j < 3; ++j) {
@@ -961,6 +971,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
         if (measure && !long_by_vertices && (!measured || measured->insert(key))) {
           // A fine zone between the vertices is invisible to their metrics: measure the edge.
           LocateHint h = tri.hint[a];
+          const Context::BendScope bend(ctx, std::max(tri.bend_at(a), tri.bend_at(b)));
           const double ls = screen_length(ctx, tri.xy[a], ends, h);
           // Below the repair's first screen: that screen (the same measure) is not taken again.
           if (measured && ls < kRepairScreen) measured->mark(key);  // screened
@@ -976,6 +987,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
     std::stable_sort(centres.begin(), centres.end(),
                      [](const Centre& x, const Centre& y) { return x.len > y.len; });
     for (const Centre& c : centres) {
+      const Context::BendScope bend(ctx, tri.bend_at(c.near));
       const Index x = ins.try_insert(c.p, tri.vt[c.near], tri.hint[c.near], 0.6);
       if (x != kNone) {
         fresh.push_back(x);
@@ -994,6 +1006,7 @@ Status fill_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, std::vector<
       const Index t = triangle_with_edge(tri, e.a, e.b, ring);
       if (t == kNone) continue;
       // Metric midpoint along the edge (equal metric length on both halves).
+      const Context::BendScope bend(ctx, std::max(tri.bend_at(e.a), tri.bend_at(e.b)));
       LocateHint h = tri.hint[e.a];
       const Vec2 pa = tri.xy[e.a], d = tri.xy[e.b] - tri.xy[e.a];
       const double L = vertex_edge_length(tri, e.a, e.b);

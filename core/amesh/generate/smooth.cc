@@ -70,7 +70,8 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
       }
       if (!ok) continue;
       LocateHint h = tri.hint[x];
-      const Metric2 mp = ctx.metric(p, h);
+      float rate = 0;
+      const Metric2 mp = ctx.vertex_metric(p, ctx.raw_metric(p, h), h, &rate);
       const Metric2 mold = tri.met[x];
       const Sym2 lold = tri.lm[x];
       tri.xy[x] = p;
@@ -88,6 +89,7 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
         tri.lm[x] = lold;
       } else {
         tri.hint[x] = h;
+        tri.set_bend(x, rate);
         for (std::size_t k = 0; k < ring.size(); ++k) q[ring[k]] = moved_q[k];
       }
     }

@@ -418,6 +418,10 @@ void Tri::compact() {
   shrink(lm, vmap, nvn);
   shrink(hint, vmap, nvn);
   shrink(vflag, vmap, nvn);
+  if (!bend.empty()) {
+    bend.resize(static_cast<std::size_t>(nv), 0.0f);
+    shrink(bend, vmap, nvn);
+  }
   shrink(v, tmap, ntn);
   shrink(nbr, tmap, ntn);
   shrink(ref, tmap, ntn);

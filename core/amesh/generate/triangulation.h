@@ -10,6 +10,7 @@
 // as their documented preconditions hold (the callers test orientation with exact predicates).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -49,6 +50,21 @@ class Tri {
   std::vector<LocateHint> hint;
   std::vector<std::uint8_t> vflag;
   std::vector<Index> vt;
+  // Turn rate of the metric's directions at each vertex where it lets the bend cap bind
+  // (Context::vertex_metric()); grown on the first nonzero one, 0 beyond its size.
+  std::vector<float> bend;
+  float bend_at(Index x) const {
+    const auto i = static_cast<std::size_t>(x);
+    return i < bend.size() ? bend[i] : 0.0f;
+  }
+  void set_bend(Index x, float rate) {
+    const auto i = static_cast<std::size_t>(x);
+    if (i >= bend.size()) {
+      if (rate == 0.0f) return;
+      bend.resize(std::max(i + 1, xy.capacity()), 0.0f);
+    }
+    bend[i] = rate;
+  }
   // Triangles.
   std::vector<std::array<Index, 3>> v;
   std::vector<std::array<Index, 3>> nbr;

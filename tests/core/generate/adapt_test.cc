@@ -826,6 +826,38 @@ TEST(Adapt, FrontsMeetOutsideAShocksCore) {
   EXPECT_LE(r->report.edge_length.max, 2.0);
 }
 
+// The circle case's layer four times thinner (radial size 5e-4 at r = 0.75, tangential 0.05):
+// a straight edge of 0.05 along it turns 0.067 away from it, 6.7 radial sizes at its ends, so
+// the metric asks for edges no straight-sided mesh has. Without the bend cap the rows of the
+// fronts stopped where their edges grew too long and the fill split them into columns with no
+// order: 8.6% of the angles above 160 degrees. With it (tangential size capped at
+// 1.75 sqrt(R h1) = 0.034 at the core) the layer is meshed in rows and columns. Observed:
+// 0.23% above 160 with the cap, 8.6% without.
+TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
+  auto f = std::make_shared<test::FnField>([](Vec2 p) {
+    const double r = std::hypot(p.x, p.y), th = std::atan2(p.y, p.x), a = 10 * std::abs(0.75 - r);
+    const double h1 = std::min(5e-4 * std::pow(5.0, a), 0.1);
+    const double h2 = std::min(0.05 * std::pow(2.0, a), 0.1);
+    const Vec2 n{std::cos(th), std::sin(th)}, t{-n.y, n.x};
+    const double l1 = 1 / (h1 * h1), l2 = 1 / (h2 * h2);
+    return Metric2::from_sym(Sym2{l1 * n.x * n.x + l2 * t.x * t.x, l1 * n.x * n.y + l2 * t.x * t.y,
+                                  l1 * n.y * n.y + l2 * t.y * t.y});
+  });
+  auto r = adapt({Domain::unit_square(), f});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  EXPECT_LE(r->report.edge_length.max, 2.0);
+  ::testing::Test::RecordProperty("bend_pct_gt160", std::to_string(r->report.angles.pct_gt160));
+  EXPECT_LE(r->report.angles.pct_gt160, 1.0);
+  EXPECT_GE(r->report.alignment.pct_within_10deg, 95.0);
+  AdaptOptions off;
+  off.bend_limit = false;
+  auto r0 = adapt({Domain::unit_square(), f}, off);
+  ASSERT_TRUE(r0.has_value()) << r0.status().to_string();
+  EXPECT_TRUE(r0->report.validity.ok);
+  EXPECT_GE(r0->report.angles.pct_gt160, 4.0);  // the contrast: the cap is what does it
+}
+
 // P1 interpolation error of chi's function on its mesh, as ../shared/eval/interp_error.py
 // computes it (a level-8 barycentric lattice per triangle). The largest errors were in
 // triangles with every edge near 1.7 where fronts met (the fill split only edges above 1.8:
