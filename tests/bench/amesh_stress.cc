@@ -340,7 +340,7 @@ int main(int argc, char** argv) {
   CLI::App app{"amesh stress sweep: random domains and metrics through adapt()"};
   int seeds = 200, first = 0, background = 0;
   std::string kind = "all", out, shapes = "classic";
-  bool quads = false, warnings = false, strict = false;
+  bool quads = false, warnings = false, strict = false, out_all = false;
   double gradation = 0;
   app.add_option("--seeds", seeds, "number of cases")->check(CLI::Range(1, 1000000));
   app.add_option("--first", first, "first seed")->check(CLI::NonNegativeNumber);
@@ -355,6 +355,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quads", quads, "quad-dominant output");
   app.add_option("--gradation", gradation, "AdaptOptions::gradation (0: off)");
   app.add_option("--out", out, "write the flagged cases' meshes here");
+  app.add_flag("--out-all", out_all, "with --out: write every case's mesh, not only the flagged");
   app.add_flag("--warnings", warnings, "print the generator's warnings for the flagged cases");
   app.add_flag("--strict", strict, "exit status 1 when a case is flagged too");
   CLI11_PARSE(app, argc, argv);
@@ -413,7 +414,7 @@ int main(int argc, char** argv) {
     std::printf(" %.3f s%s\n", s, bad ? "  <<<" : "");
     if (bad && warnings)
       for (const std::string& w : r->warnings) std::printf("    %s\n", w.c_str());
-    if (bad && !out.empty()) {
+    if ((bad || out_all) && !out.empty()) {
       const std::string path =
           (std::filesystem::path(out) / ("seed" + std::to_string(seed) + ".mesh")).string();
       if (Status w = io::write_mesh(r->mesh, path); !w.ok())
