@@ -832,7 +832,7 @@ TEST(Adapt, FrontsMeetOutsideAShocksCore) {
 // fronts stopped where their edges grew too long and the fill split them into columns with no
 // order: 8.6% of the angles above 160 degrees. With it (tangential size capped at
 // 1.75 sqrt(R h1) = 0.034 at the core) the layer is meshed in rows and columns. Observed:
-// 0.23% above 160 with the cap, 8.6% without.
+// 0.36% above 160 with the cap (98.2% aligned, 8769 vertices), 8.6% without (93.1%, 7405).
 TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
   auto f = std::make_shared<test::FnField>([](Vec2 p) {
     const double r = std::hypot(p.x, p.y), th = std::atan2(p.y, p.x), a = 10 * std::abs(0.75 - r);
@@ -863,7 +863,7 @@ TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
 // triangles with every edge near 1.7 where fronts met (the fill split only edges above 1.8:
 // L-inf 0.0054), then in holes of the point set that the vertex metrics do not show: a front
 // meeting the side, the two layers crossing (edges 1.5-1.8 in the centroid's metric, 0.0053).
-// Observed: 0.0045 (target 0.005).
+// Observed: 0.0047 (target 0.005; 0.0045 before the bend cap, 0.0042-0.0055 at scales 0.9-1.1).
 TEST(Adapt, ChiInterpolationErrorStaysWithinTarget) {
   auto r = adapt({Domain::unit_square(), analytic("chi")});
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
