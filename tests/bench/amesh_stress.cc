@@ -71,7 +71,9 @@ BoundaryLoop circle(Vec2 c, double r, int n) {
   return h;
 }
 
-const char* const kKinds[] = {"shock", "cshock", "blayer", "tanh", "xshock"};
+const char* const kKinds[] = {"shock", "cshock", "blayer", "tanh", "xshock", "rings"};
+constexpr int kRandomKinds =
+    5;  // "rings" only when asked for (the earlier seeds stay as they were)
 
 struct Case {
   Domain domain;
@@ -225,7 +227,7 @@ Case make_case(int seed, int kind_override, bool more) {
   }
   Vec2 lo, hi;
   c.domain.bounds(lo, hi);
-  int kind = static_cast<int>(rng() % 5);
+  int kind = static_cast<int>(rng() % kRandomKinds);
   if (kind_override >= 0) kind = kind_override;
   const double hmax = u(0.02, 0.1);
   std::function<Metric2(Vec2)> f;
@@ -288,6 +290,18 @@ Case make_case(int seed, int kind_override, bool more) {
       return Metric2::from_sym(from_eigen_sym(clip(e.lambda1), clip(e.lambda2), e.phi));
     };
     std::snprintf(buf, sizeof buf, "tanh k %.0f A %.2f om %.1f eps %.4f", k, A, om, eps);
+  } else if (kind == 5) {
+    // The circle case's metric with other sizes: radial size h1 at radius R from a centre near
+    // the domain's corner (x5 per 0.1 away from R), tangential h2 (x2 per 0.1), both up to 0.1.
+    const double h1 = log_u(1e-4, 1e-3), h2 = u(0.02, 0.1), R = u(0.3, 0.9);
+    const Vec2 o{lo.x + u(-0.1, 0.1), lo.y + u(-0.1, 0.1)};
+    f = [=](Vec2 p) {
+      const Vec2 q = p - o;
+      const double r = std::max(1e-12, norm(q)), a = 10 * std::abs(R - r);
+      return aniso(q * (1 / r), std::min(h1 * std::pow(5.0, a), 0.1),
+                   std::min(h2 * std::pow(2.0, a), 0.1));
+    };
+    std::snprintf(buf, sizeof buf, "rings h1 %.1e h2 %.3f R %.2f", h1, h2, R);
   } else {
     const double a1 = u(0, kPi), a2 = a1 + u(0.3, kPi - 0.3), hn = log_u(3e-4, 5e-3),
                  w = u(0.003, 0.02);
@@ -340,11 +354,13 @@ int main(int argc, char** argv) {
   CLI::App app{"amesh stress sweep: random domains and metrics through adapt()"};
   int seeds = 200, first = 0, background = 0;
   std::string kind = "all", out, shapes = "classic";
-  bool quads = false, warnings = false, strict = false, out_all = false;
-  double gradation = 0;
+  bool quads = false, warnings = false, strict = false, out_all = false, bend_limit = true;
+  double gradation = 0, max_mean_gt160 = -1;
   app.add_option("--seeds", seeds, "number of cases")->check(CLI::Range(1, 1000000));
   app.add_option("--first", first, "first seed")->check(CLI::NonNegativeNumber);
-  app.add_option("--kind", kind, "all | shock | cshock | blayer | tanh | xshock");
+  app.add_option("--kind", kind,
+                 "all | shock | cshock | blayer | tanh | xshock | rings (circular layers, only "
+                 "when asked for)");
   app.add_option("--shapes", shapes,
                  "classic (squares, L-shapes, channels, round holes) | more (airfoils, wedges, "
                  "stars, disks, narrow gaps, combs)")
@@ -353,15 +369,19 @@ int main(int argc, char** argv) {
                  "sample each metric on an n x n background mesh (0: analytic)")
       ->check(CLI::Range(0, 2000));
   app.add_flag("--quads", quads, "quad-dominant output");
+  app.add_option("--bend-limit", bend_limit,
+                 "AdaptOptions::bend_limit (1: on, the default; 0: off)");
   app.add_option("--gradation", gradation, "AdaptOptions::gradation (0: off)");
   app.add_option("--out", out, "write the flagged cases' meshes here");
   app.add_flag("--out-all", out_all, "with --out: write every case's mesh, not only the flagged");
   app.add_flag("--warnings", warnings, "print the generator's warnings for the flagged cases");
   app.add_flag("--strict", strict, "exit status 1 when a case is flagged too");
+  app.add_option("--max-mean-gt160", max_mean_gt160,
+                 "exit status 1 when the mean % of angles above 160 degrees is above this");
   CLI11_PARSE(app, argc, argv);
   int kind_override = -1;
   if (kind != "all") {
-    for (int k = 0; k < 5; ++k)
+    for (int k = 0; k < 6; ++k)
       if (kind == kKinds[k]) kind_override = k;
     if (kind_override < 0) {
       std::fprintf(stderr, "unknown --kind %s\n", kind.c_str());
@@ -383,6 +403,7 @@ int main(int argc, char** argv) {
     }
     AdaptOptions opt;
     opt.quad_dominant = quads;
+    opt.bend_limit = bend_limit;
     opt.gradation = gradation;
     opt.max_vertices = 2'000'000;
     const auto t0 = std::chrono::steady_clock::now();
@@ -426,5 +447,9 @@ int main(int argc, char** argv) {
       "quad); mean %% of angles > 120: %.2f, > 160: %.2f; mean %% aligned: %.1f; %lld vertices\n",
       runs, failed, invalid, flagged, runs ? sum120 / runs : 0.0, runs ? sum160 / runs : 0.0,
       runs ? sum_al / runs : 0.0, vertices);
-  return failed > 0 || invalid > 0 || (strict && flagged > 0) ? 1 : 0;
+  const bool angles_bad = max_mean_gt160 >= 0 && runs > 0 && sum160 / runs > max_mean_gt160;
+  if (angles_bad)
+    std::printf("mean %% of angles above 160 degrees %.2f > %.2f (--max-mean-gt160)\n",
+                sum160 / runs, max_mean_gt160);
+  return failed > 0 || invalid > 0 || (strict && flagged > 0) || angles_bad ? 1 : 0;
 }
