@@ -57,7 +57,7 @@ struct AdaptCliOptions {
   bool transfer_all = false;
   // Generator options.
   std::string placement = "advancing-point";
-  bool no_align = false, smooth = false, quads = false;
+  bool no_align = false, smooth = false, quads = false, no_bend_limit = false;
   double gradation = 0.0, hmin = 0.0, hmax = 0.0, corner_angle = 0.0;
   std::uint64_t max_vertices = 0;
   // Outputs.
@@ -167,6 +167,7 @@ Expected<Built> build_job(const AdaptCliOptions& o) {
                                                       : v1::PLACEMENT_ADVANCING_POINT);
   opt->set_aligned(!o.no_align);
   opt->set_smoothing(o.smooth);
+  if (o.no_bend_limit) opt->set_bend_limit(false);
   opt->set_quad_dominant(o.quads);
   opt->set_gradation(o.gradation);
   opt->set_hmin(o.hmin);
@@ -430,6 +431,8 @@ void register_adapt(CLI::App& app, Context& ctx) {
   sub->add_flag("--smooth", o->smooth,
                 "metric-aware smoothing (off by default: it costs alignment)");
   sub->add_flag("--quads", o->quads, "quad-dominant: merge right-angle triangle pairs");
+  sub->add_flag("--no-bend-limit", o->no_bend_limit,
+                "keep the metric's long size where its directions turn fast (curved layers)");
   sub->add_option("--gradation", o->gradation, "metric gradation (> 1; 0 = off)");
   sub->add_option("--hmin", o->hmin, "clip metric sizes from below");
   sub->add_option("--hmax", o->hmax, "clip metric sizes from above");

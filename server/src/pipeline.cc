@@ -194,6 +194,7 @@ AdaptOptions to_core_options(const v1::AdaptOptions& o, const Limits& limits) {
       std::min<std::uint64_t>(cap, static_cast<std::uint64_t>(std::numeric_limits<Index>::max())));
   if (o.corner_angle_deg() > 0) a.corner_angle_deg = o.corner_angle_deg();
   a.compute_report = !o.skip_report();
+  a.bend_limit = o.has_bend_limit() ? o.bend_limit() : AdaptOptions{}.bend_limit;
   return a;
 }
 

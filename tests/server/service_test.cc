@@ -109,6 +109,10 @@ TEST(Service, OversizeIsResourceExhausted) {
   v1::AdaptOptions o;
   o.set_max_vertices(50);
   EXPECT_EQ(to_core_options(o, opt2.limits).max_vertices, 50);
+  // The bend cap: on unless the request turns it off.
+  EXPECT_TRUE(to_core_options(v1::AdaptOptions(), opt2.limits).bend_limit);
+  o.set_bend_limit(false);
+  EXPECT_FALSE(to_core_options(o, opt2.limits).bend_limit);
 }
 
 TEST(Service, OverloadIsResourceExhaustedAtOnce) {
