@@ -54,7 +54,8 @@ struct AdaptOptions {
   // Cap the metric's long size where its directions turn fast (a curved shock or boundary layer
   // whose long size is more than ~2 sqrt(radius x fine size): no straight-sided mesh is unit
   // there, and the fronts break up): h2 <= 1.75 sqrt(R h1) (amesh/metric/bend_limit.h). Costs
-  // two evaluations of the field per vertex; metrics from a Hessian rarely need it.
+  // one or two evaluations of the field per anisotropic vertex; a Hessian's metric rarely needs
+  // it.
   bool bend_limit = true;
   // Fill AdaptResult::report. The report measures every edge as evaluate.py does (8-point
   // Gauss); edges it finds longer than 2 (across a zone finer than the generator's own

@@ -33,8 +33,8 @@ class Context {
     return capped(m);
   }
   // The metric of a vertex at p: raw_metric() `m0` (of the same p) capped by the turn rate of
-  // the field's directions there (AdaptOptions::bend_limit; amesh/metric/bend_limit.h, two
-  // more evaluations), which *rate receives when it lets the cap bind near p (else 0): the
+  // the field's directions there (AdaptOptions::bend_limit; amesh/metric/bend_limit.h, one or
+  // two more evaluations), which *rate receives when it lets the cap bind near p (else 0): the
   // rate for the steps and edge measures from that vertex (a BendScope).
   Metric2 vertex_metric(Vec2 p, const Metric2& m0, const LocateHint& hint, float* rate) const {
     *rate = 0;
