@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "amesh/metric/sym2_spectral.h"
 
@@ -14,15 +13,10 @@ constexpr double kProbeAniso2 = 4.0;  // 2 at a probe
 constexpr double kProbe = 0.25;       // probes at +- kProbe h2 along the long direction
 constexpr double kAgree = 3.0;        // the two sides' turns within this factor
 
-bool usable(const Metric2& m) {
-  const double det = m.m11() * m.m22() - m.m12() * m.m12();
-  return m.m11() > 0 && m.m22() > 0 && det > 0 && det <= std::numeric_limits<double>::max();
-}
-
 }  // namespace
 
 double bend_rate(const MetricField& field, Vec2 p, const Metric2& m, LocateHint& hint) {
-  if (!usable(m)) return 0.0;
+  if (!m.is_spd()) return 0.0;
   const SymEigen e = sym_eigenvectors(m.sym());  // lambda1 >= lambda2: v1 the fine direction
   if (!(e.lambda2 > 0) || e.lambda1 < kMinAniso2 * e.lambda2) return 0.0;
   const double delta = kProbe / std::sqrt(e.lambda2);
@@ -30,7 +24,7 @@ double bend_rate(const MetricField& field, Vec2 p, const Metric2& m, LocateHint&
   const auto probe = [&](double s, Vec2* dir) {
     LocateHint h = hint;
     const Metric2 mq = field.at(p + e.v2 * (s * delta), h);
-    if (!usable(mq)) return false;
+    if (!mq.is_spd()) return false;
     const SymEigen eq = sym_eigenvectors(mq.sym());
     if (!(eq.lambda2 > 0) || eq.lambda1 < kProbeAniso2 * eq.lambda2) return false;
     *dir = eq.v1;
@@ -60,7 +54,7 @@ double bend_rate(const MetricField& field, Vec2 p, const Metric2& m, LocateHint&
 
 Metric2 bend_cap(const Metric2& m, double rate, double* factor) {
   if (factor) *factor = 1.0;
-  if (!(rate > 0) || !usable(m)) return m;
+  if (!(rate > 0) || !m.is_spd()) return m;
   const SymEigen e = sym_eigenvectors(m.sym());
   if (!(e.lambda2 > 0) || e.lambda1 < kMinAniso2 * e.lambda2) return m;
   // h2 <= C sqrt(h1 / rate), i.e. 1 / h2^2 >= rate / (C^2 h1) = rate sqrt(lambda1) / C^2
@@ -73,7 +67,7 @@ Metric2 bend_cap(const Metric2& m, double rate, double* factor) {
 }
 
 bool bend_near(const Metric2& m, double rate) {
-  if (!(rate > 0) || !usable(m)) return false;
+  if (!(rate > 0) || !m.is_spd()) return false;
   const SymEigen e = sym_eigenvectors(m.sym());
   // The cap binds within a factor 2 of h2: rate sqrt(lambda1) / C^2 > lambda2 / 4.
   return 4.0 * rate * std::sqrt(e.lambda1) > kBendC * kBendC * e.lambda2;

@@ -838,10 +838,7 @@ TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
     const double r = std::hypot(p.x, p.y), th = std::atan2(p.y, p.x), a = 10 * std::abs(0.75 - r);
     const double h1 = std::min(5e-4 * std::pow(5.0, a), 0.1);
     const double h2 = std::min(0.05 * std::pow(2.0, a), 0.1);
-    const Vec2 n{std::cos(th), std::sin(th)}, t{-n.y, n.x};
-    const double l1 = 1 / (h1 * h1), l2 = 1 / (h2 * h2);
-    return Metric2::from_sym(Sym2{l1 * n.x * n.x + l2 * t.x * t.x, l1 * n.x * n.y + l2 * t.x * t.y,
-                                  l1 * n.y * n.y + l2 * t.y * t.y});
+    return Metric2::from_sizes(h1, h2, th);  // h1 along the radius
   });
   auto r = adapt({Domain::unit_square(), f});
   ASSERT_TRUE(r.has_value()) << r.status().to_string();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "gen_test_util.h"
+
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -9,23 +11,11 @@
 namespace amesh {
 namespace {
 
-class Fn final : public MetricField {
- public:
-  explicit Fn(std::function<Metric2(Vec2)> f) : f_(std::move(f)) {}
-  using MetricField::at;
-  Metric2 at(Vec2 p, LocateHint&) const override { return f_(p); }
-  std::string describe() const override { return "test"; }
-
- private:
-  std::function<Metric2(Vec2)> f_;
-};
+using Fn = test::FnField;
 
 // Size hn along the unit vector n, ht across it.
 Metric2 aniso(Vec2 n, double hn, double ht) {
-  const Vec2 t{-n.y, n.x};
-  const double a = 1 / (hn * hn), b = 1 / (ht * ht);
-  return Metric2::from_sym(Sym2{a * n.x * n.x + b * t.x * t.x, a * n.x * n.y + b * t.x * t.y,
-                                a * n.y * n.y + b * t.y * t.y});
+  return Metric2::from_sizes(hn, ht, std::atan2(n.y, n.x));
 }
 
 // Fine size h1 along the radius from the origin, long size h2 along the circles.
