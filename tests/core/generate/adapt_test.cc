@@ -860,7 +860,8 @@ TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
 // triangles with every edge near 1.7 where fronts met (the fill split only edges above 1.8:
 // L-inf 0.0054), then in holes of the point set that the vertex metrics do not show: a front
 // meeting the side, the two layers crossing (edges 1.5-1.8 in the centroid's metric, 0.0053).
-// Observed: 0.0047 (target 0.005; 0.0045 before the bend cap, 0.0042-0.0055 at scales 0.9-1.1).
+// Observed: 0.0047 (target 0.005; 0.0045 before the bend cap; at scales 0.9-1.1 0.0044-0.0055,
+// 0.0042-0.0055 without the cap).
 TEST(Adapt, ChiInterpolationErrorStaysWithinTarget) {
   auto r = adapt({Domain::unit_square(), analytic("chi")});
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
