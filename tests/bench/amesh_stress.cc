@@ -34,6 +34,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <iterator>
+#include <iterator>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -72,8 +74,8 @@ BoundaryLoop circle(Vec2 c, double r, int n) {
 }
 
 const char* const kKinds[] = {"shock", "cshock", "blayer", "tanh", "xshock", "rings"};
-constexpr int kRandomKinds =
-    5;  // "rings" only when asked for (the earlier seeds stay as they were)
+// "rings" only when asked for: the seeds of the others stay as they were.
+constexpr int kRandomKinds = 5;
 
 struct Case {
   Domain domain;
@@ -381,7 +383,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   int kind_override = -1;
   if (kind != "all") {
-    for (int k = 0; k < 6; ++k)
+    for (int k = 0; k < static_cast<int>(std::size(kKinds)); ++k)
       if (kind == kKinds[k]) kind_override = k;
     if (kind_override < 0) {
       std::fprintf(stderr, "unknown --kind %s\n", kind.c_str());

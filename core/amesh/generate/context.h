@@ -41,8 +41,10 @@ class Context {
     if (!options_.bend_limit) return m0;
     LocateHint h = hint;
     const double r = bend_rate(field_, p, m0, h);
-    if (bend_near(m0, r)) *rate = static_cast<float>(r);
-    return bend_cap(m0, r);
+    bool near = false;
+    const Metric2 m = bend_cap(m0, r, nullptr, &near);
+    if (near) *rate = static_cast<float>(r);
+    return m;
   }
   // m capped by the current BendScope's rate (m itself outside one).
   Metric2 capped(const Metric2& m) const { return rate_ > 0 ? bend_cap(m, rate_) : m; }

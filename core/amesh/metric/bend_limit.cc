@@ -34,8 +34,8 @@ double bend_rate(const MetricField& field, Vec2 p, const Metric2& m, LocateHint&
   // of 4 or more turn by less than 0.4 over a probe's distance, where it is within 3% of the
   // angle.
   const auto turn = [](Vec2 a, Vec2 b) { return std::abs(cross(a, b)); };
-  // Whether a turn rate is far (16 times) below one that lets the cap bind (bend_near()'s
-  // factor 4 below that): then the second probe is not needed.
+  // Whether a turn rate is far (16 times) below one that lets the cap bind (bend_cap()'s `near`
+  // is 4 times below): then the second probe is not needed.
   const auto far = [&](double rate) {
     return 16.0 * rate * std::sqrt(e.lambda1) <= kBendC * kBendC * e.lambda2;
   };
@@ -52,25 +52,21 @@ double bend_rate(const MetricField& field, Vec2 p, const Metric2& m, LocateHint&
   return 0.0;
 }
 
-Metric2 bend_cap(const Metric2& m, double rate, double* factor) {
+Metric2 bend_cap(const Metric2& m, double rate, double* factor, bool* near) {
   if (factor) *factor = 1.0;
+  if (near) *near = false;
   if (!(rate > 0) || !m.is_spd()) return m;
   const SymEigen e = sym_eigenvectors(m.sym());
-  if (!(e.lambda2 > 0) || e.lambda1 < kMinAniso2 * e.lambda2) return m;
   // h2 <= C sqrt(h1 / rate), i.e. 1 / h2^2 >= rate / (C^2 h1) = rate sqrt(lambda1) / C^2
-  const double l2 = std::min(rate * std::sqrt(e.lambda1) / (kBendC * kBendC), e.lambda1);
+  const double want = rate * std::sqrt(e.lambda1) / (kBendC * kBendC);
+  if (near) *near = 4.0 * want > e.lambda2;  // binds within a factor 2 of h2
+  if (!(e.lambda2 > 0) || e.lambda1 < kMinAniso2 * e.lambda2) return m;
+  const double l2 = std::min(want, e.lambda1);
   if (!(l2 > e.lambda2)) return m;
   if (factor) *factor = std::sqrt(e.lambda2 / l2);
   const Vec2 a = e.v1, b = e.v2;  // lambda1 a a^T + l2 b b^T
   return Metric2(e.lambda1 * a.x * a.x + l2 * b.x * b.x, e.lambda1 * a.x * a.y + l2 * b.x * b.y,
                  e.lambda1 * a.y * a.y + l2 * b.y * b.y);
-}
-
-bool bend_near(const Metric2& m, double rate) {
-  if (!(rate > 0) || !m.is_spd()) return false;
-  const SymEigen e = sym_eigenvectors(m.sym());
-  // The cap binds within a factor 2 of h2: rate sqrt(lambda1) / C^2 > lambda2 / 4.
-  return 4.0 * rate * std::sqrt(e.lambda1) > kBendC * kBendC * e.lambda2;
 }
 
 }  // namespace amesh

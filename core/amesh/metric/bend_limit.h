@@ -38,11 +38,9 @@ double bend_rate(const MetricField& field, Vec2 p, const Metric2& m, LocateHint&
 
 // m with its long size capped at kBendC sqrt(h1 / rate) (never below h1); m itself when the cap
 // does not bind or rate <= 0. *factor (optional): the capped long size over m's (1: unchanged).
-Metric2 bend_cap(const Metric2& m, double rate, double* factor = nullptr);
-
-// Whether a turn rate lets the cap bind within a factor 2 of h2 at a metric like m: the rates
-// worth keeping for the points near p (their h1 may be finer).
-bool bend_near(const Metric2& m, double rate);
+// *near (optional): whether the rate lets the cap bind within a factor 2 of m's long size, the
+// rates worth keeping for the points near this one (their h1 may be finer).
+Metric2 bend_cap(const Metric2& m, double rate, double* factor = nullptr, bool* near = nullptr);
 
 // A field with every tensor capped by the bend of its own directions (three evaluations of the
 // base field per anisotropic point).

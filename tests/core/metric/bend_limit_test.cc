@@ -66,7 +66,9 @@ TEST(BendLimit, MetricsWithinTheCapAreUnchanged) {
   EXPECT_EQ(c.m11(), m.m11());
   EXPECT_EQ(c.m12(), m.m12());
   EXPECT_EQ(c.m22(), m.m22());
-  EXPECT_FALSE(bend_near(m, 1 / 0.75 * 0.2));
+  bool near = true;
+  (void)bend_cap(m, 1 / 0.75 * 0.2, nullptr, &near);
+  EXPECT_FALSE(near);
 }
 
 TEST(BendLimit, StraightLayersAndIsotropicMetricsHaveNoRate) {
