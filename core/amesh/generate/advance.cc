@@ -184,12 +184,21 @@ class Inserter {
     }
     LocateHint h = hint_seed;
     const Metric2 m0 = ctx_.raw_metric(p, h);
-    if (too_near(p, ctx_.capped(m0), w.tri, too_close, edge_close)) {
-      ++stats_.rejected_close;
-      return kNone;
-    }
     float rate = 0;
-    const Metric2 mp = ctx_.vertex_metric(p, m0, h, &rate);
+    Metric2 mp;
+    if (own_metric_near_) {  // the vertex's own metric (its bend probe) before the check
+      mp = ctx_.vertex_metric(p, m0, h, &rate);
+      if (too_near(p, mp, w.tri, too_close, edge_close)) {
+        ++stats_.rejected_close;
+        return kNone;
+      }
+    } else {  // the scope's cap: no probe for a candidate refused
+      if (too_near(p, ctx_.capped(m0), w.tri, too_close, edge_close)) {
+        ++stats_.rejected_close;
+        return kNone;
+      }
+      mp = ctx_.vertex_metric(p, m0, h, &rate);
+    }
     const Index x = tri_.add_vertex(p, mp, h, 0);
     tri_.set_bend(x, rate);
     stack_.clear();
@@ -248,6 +257,10 @@ class Inserter {
   void set_go_around(bool on) { go_around_ = on; }
   // Boundary edges' distances also in the metric at the foot (wall_near()).
   void set_wall_metric_at_foot(bool on) { wall_at_foot_ = on; }
+  // Closeness measured in the candidate's own metric (capped by the turn rate at its point, as
+  // the vertex will be), not in the current BendScope's cap: for the repair, which runs outside
+  // the scopes of the stages that placed the vertices around.
+  void set_own_metric_near(bool on) { own_metric_near_ = on; }
 
   // The vertex the last refused candidate was too close to (kNone: a boundary edge, or the
   // walk, refused it).
@@ -368,6 +381,7 @@ class Inserter {
   Index last_near_ = kNone;
   bool go_around_ = false;
   bool wall_at_foot_ = false;
+  bool own_metric_near_ = false;
   std::vector<std::pair<Index, int>> stack_;
   std::vector<Index> ring_;
   // Whether p (metric mp) is closer than `limit` to the boundary edge (a, b): in mp, or, with
@@ -1109,6 +1123,13 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
   const bool exhaustive = seeds != nullptr;
   Inserter ins(tri, ctx, stats);
   ins.set_wall_metric_at_foot(exhaustive);
+  // The split points' closeness in their own bend-capped metric, as the vertices around were
+  // placed: the field's own long size, which no BendScope caps here, is up to several times
+  // theirs across a curved layer. A thin ring layer meeting a wall near right angles leaves a
+  // strip 0.6 of the capped size tall between the wall's points and a row, crossed by fans of
+  // edges up to 49 long (test Adapt.RepairSplitsFansAtAWallInTheBendCappedMetric); every split
+  // point there was 0.04-0.12 from the wall in the field's metric, and the fans stayed.
+  ins.set_own_metric_near(true);
   struct Long {
     double len;
     Index a, b;

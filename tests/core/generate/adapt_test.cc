@@ -855,6 +855,31 @@ TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
   EXPECT_GE(r0->report.angles.pct_gt160, 4.0);  // the contrast: the cap is what does it
 }
 
+// A ring layer as thin as the bend cap binds on (radial size 1.2e-4 at r = 0.31 about
+// (-0.1, -0.1)) meets the square's walls near right angles: the wall's points are spaced by the
+// radial size and the rows of the mesh come within 0.6 of the capped tangential size of the
+// wall, a strip no point fits in, crossed by fans of long edges where the rows' columns are
+// wider than the wall's. The repair splits them at points whose closeness it measures in their
+// own capped metric, as the vertices around were placed. In the field's own metric (tangential
+// size 0.1, no cap) every split point there was within 0.25 of the wall, and the fans stayed.
+// Observed: max 1.69; 49.0 when the repair measured that closeness in the field's metric.
+TEST(Adapt, RepairSplitsFansAtAWallInTheBendCappedMetric) {
+  auto f = std::make_shared<test::FnField>([](Vec2 p) {
+    const Vec2 q = p - Vec2{-0.1, -0.1};
+    const double r = norm(q), a = 10 * std::abs(0.31 - r);
+    const double h1 = std::min(1.2e-4 * std::pow(5.0, a), 0.1);
+    const double h2 = std::min(0.072 * std::pow(2.0, a), 0.1);
+    return Metric2::from_sizes(h1, h2, std::atan2(q.y, q.x));  // h1 along the radius
+  });
+  auto r = adapt({Domain::unit_square(), f});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  ::testing::Test::RecordProperty("wall_ring_max_length",
+                                  std::to_string(r->report.edge_length.max));
+  EXPECT_LE(r->report.edge_length.max, 2.0);
+  EXPECT_TRUE(r->warnings.empty());
+}
+
 // P1 interpolation error of chi's function on its mesh, as ../shared/eval/interp_error.py
 // computes it (a level-8 barycentric lattice per triangle). The largest errors were in
 // triangles with every edge near 1.7 where fronts met (the fill split only edges above 1.8:
