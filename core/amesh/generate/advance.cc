@@ -22,6 +22,14 @@ constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal 
 constexpr double kQuickClose =
     0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
+// A wall that crosses a layer steeply lies nearly along the layer's fine direction in the
+// metric: the placement from its points along that direction (the eigenvector nearest its
+// normal in the metric) runs along the wall, and each candidate is refused as too close to it.
+// Where the step leaves the wall at a metric sine below this (17.5 degrees), the wall's edge is
+// queued a second time, at the level of the other eigenvector's step, and placed along that
+// one then: after the fronts that cross the layer have come (their rows refuse it), or where
+// none comes (a layer across a channel narrower than the coarse size), as the rows themselves.
+constexpr double kAlongWall = 0.3;
 // The fill's check of a triangle's centroid metric (once per triangle): a hidden fine spot when
 // an edge is longer there than kFillSplit and kHidden times its length by the vertex metrics;
 // a hole in the point set when every edge is longer there than kHoleEdge and the centroid is
@@ -38,17 +46,47 @@ bool triangle_large(const Tri& tri, Index t) {
   return false;
 }
 
-Vec2 choose_direction(const Metric2& m, Vec2 n, bool aligned) {
-  if (!aligned) return n;
-  const SymEigen e = sym_eigenvectors(m.sym());  // (no angle needed)
-  if (e.lambda2 > 0 && e.lambda1 < kIsoRatio * kIsoRatio * e.lambda2) return n;
+// The eigenvector a placement with normal n steps along (the one of the larger metric cosine
+// with n), and whether that step leaves the edge (direction perp(n)) at a metric angle whose
+// sine is below kAlongWall while the other eigenvector's step leaves it more steeply.
+struct DirectionChoice {
+  bool iso = false;    // below kIsoRatio: the normal itself
+  bool first = false;  // v1 (else v2)
+  bool along = false;  // the step runs nearly along the edge in the metric
+  SymEigen e;
+};
+DirectionChoice direction_choice(const Metric2& m, Vec2 n, bool need_along = true) {
+  DirectionChoice c;
+  c.e = sym_eigenvectors(m.sym());
+  if (c.e.lambda2 > 0 && c.e.lambda1 < kIsoRatio * kIsoRatio * c.e.lambda2) {
+    c.iso = true;
+    return c;
+  }
   // The metric cosine of an eigenvector v_i (lambda_i) with n is sqrt(lambda_i) (v_i . n) /
   // |n|_M: the candidate +-v_i nearest n is the larger sqrt(lambda_i) |v_i . n|, with its sign.
-  const double d1 = dot(e.v1, n), d2 = dot(e.v2, n);
-  const double c1 = std::sqrt(std::max(e.lambda1, 0.0)) * std::abs(d1);
-  const double c2 = std::sqrt(std::max(e.lambda2, 0.0)) * std::abs(d2);
-  if (c1 >= c2) return d1 >= 0 ? e.v1 : -e.v1;
-  return d2 >= 0 ? e.v2 : -e.v2;
+  const double d1 = dot(c.e.v1, n), d2 = dot(c.e.v2, n);
+  const double r1 = std::sqrt(std::max(c.e.lambda1, 0.0));
+  const double r2 = std::sqrt(std::max(c.e.lambda2, 0.0));
+  c.first = r1 * std::abs(d1) >= r2 * std::abs(d2);
+  if (!need_along) return c;
+  // The edge perp(n) is (v1 . e, v2 . e) = (-d2, d1) in the eigenbasis: in the metric
+  // (r1 d2, r2 d1) up to signs. A step along v1 leaves it at a metric sine of r2 |d1| / |e|_M,
+  // one along v2 at r1 |d2| / |e|_M (the two sines' squares sum to 1).
+  const double a1 = r2 * std::abs(d1), a2 = r1 * std::abs(d2);  // |e|_M times the sines
+  const double em = std::sqrt(a1 * a1 + a2 * a2);
+  c.along = c.first ? (a1 < kAlongWall * em && a2 > a1) : (a2 < kAlongWall * em && a1 > a2);
+  return c;
+}
+
+// The placement direction: the eigenvector nearest n in the metric (DirectionChoice), or with
+// `other` the other one where that one's step runs nearly along the edge.
+Vec2 choose_direction(const Metric2& m, Vec2 n, bool aligned, bool other = false) {
+  if (!aligned) return n;
+  const DirectionChoice c = direction_choice(m, n, other);
+  if (c.iso) return n;
+  const bool first = other && c.along ? !c.first : c.first;
+  const Vec2 v = first ? c.e.v1 : c.e.v2;
+  return dot(v, n) >= 0 ? v : -v;
 }
 
 // Walks [t0, t1] of s + t d in `sub` pieces with 2-point Gauss each, accumulating metric length in
@@ -109,14 +147,14 @@ struct Candidate {
 }  // namespace
 
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
-                       double target, bool aligned) {
-  return place_point(ctx, s, ms, ms.log(), hint, n, target, aligned);
+                       double target, bool aligned, bool other) {
+  return place_point(ctx, s, ms, ms.log(), hint, n, target, aligned, other);
 }
 
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
-                       LocateHint& hint, Vec2 n, double target, bool aligned) {
+                       LocateHint& hint, Vec2 n, double target, bool aligned, bool other) {
   Metric2 m = ms;
-  Vec2 d = choose_direction(m, n, aligned);
+  Vec2 d = choose_direction(m, n, aligned, other);
   double t = target / std::max(1e-300, m.length(d));
   Vec2 p = s + d * t;
   const Sym2 ls = ms_log;
@@ -126,7 +164,7 @@ Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_l
     // feature the end point can fall outside it, where the metric says nothing about the feature.
     const Metric2 mm = ctx.metric((s + p) * 0.5, hint);
     m = Metric2::exp((ls + mm.log()) * 0.5);
-    const Vec2 d2 = choose_direction(m, n, aligned);
+    const Vec2 d2 = choose_direction(m, n, aligned, other);
     const double t2 = target / std::max(1e-300, m.length(d2));
     const Vec2 p2 = s + d2 * t2;
     const double moved = m.length(p2 - p);
@@ -436,6 +474,7 @@ Index triangle_with_edge(const Tri& tri, Index a, Index b, std::vector<Index>& r
 struct FrontEdge {
   Index a, b;  // the triangle to advance into is on the left of a -> b
   Index t;
+  bool other = false;  // a wall's second pass (kAlongWall): along the other eigenvector
 };
 
 // Triangles marked during one collect_front() call (the marks set are cleared on the next).
@@ -508,6 +547,14 @@ class FrontQueue {
     ++size_;
     first_ = std::min(first_, static_cast<std::size_t>(i));
   }
+  // f at the level of a step of size lambda^-1/2 (a wall's second pass, kAlongWall).
+  void push_at(const FrontEdge& f, double lambda) {
+    const double level = std::floor(-0.5 * std::log2(std::max(lambda, 1e-300)) * kLevelsPerOctave);
+    const int i = static_cast<int>(std::clamp(level, -kOffset + 0.0, kOffset - 1.0)) + kOffset;
+    buckets_[static_cast<std::size_t>(i)].push_back(f);
+    ++size_;
+    first_ = std::min(first_, static_cast<std::size_t>(i));
+  }
   bool empty() const { return size_ == 0; }
   // The level pop_finest() last moved out.
   int last_popped() const { return static_cast<int>(popped_); }
@@ -573,6 +620,25 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   if (seeds) collect_front(tri, *seeds, used, front, ring, done);
   FrontQueue queue;
   for (const FrontEdge& f : front) queue.push(tri, f);
+  if (!seeds && ap && opt.aligned) {
+    // The walls' second pass (kAlongWall), at the level of the other eigenvector's step (the
+    // coarser of the two ends'): the edges whose placement from either end runs along them.
+    for (const FrontEdge& f : front) {
+      const Vec2 n = normalized(perp(tri.xy[f.b] - tri.xy[f.a]));
+      double lambda = 0;
+      bool along = false;
+      for (Index x : {f.a, f.b}) {
+        const DirectionChoice c = direction_choice(tri.met[x], n);
+        if (c.iso || !c.along) continue;
+        along = true;
+        lambda = std::max(lambda, c.first ? c.e.lambda2 : c.e.lambda1);
+      }
+      if (!along) continue;
+      FrontEdge g = f;
+      g.other = true;
+      queue.push_at(g, lambda);
+    }
+  }
   queue.pop_finest(&front);
   Inserter ins(tri, ctx, stats);
   std::vector<Candidate> cands;
@@ -580,6 +646,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
     Index source;
     Vec2 n;
     Index t;
+    bool other;  // FrontEdge::other
   };
   std::vector<Request> requests;
   std::vector<Index> fresh;
@@ -609,8 +676,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       const Vec2 pa = tri.xy[f.a], pb = tri.xy[f.b];
       const Vec2 n = normalized(perp(pb - pa));
       if (ap) {
-        requests.push_back({f.a, n, t});
-        requests.push_back({f.b, n, t});
+        requests.push_back({f.a, n, t, f.other});
+        requests.push_back({f.b, n, t, f.other});
       } else {
         const Vec2 mid = (pa + pb) * 0.5;
         const Metric2 mm = Metric2::exp((tri.lm[f.a] + tri.lm[f.b]) * 0.5);
@@ -631,8 +698,10 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
         for (std::size_t k = i; k < j; ++k) {
           if (requests[k].t == kNone) continue;
           Vec2 nsum = requests[k].n;
+          const bool other = requests[k].other;
           for (std::size_t m = k + 1; m < j; ++m) {
-            if (requests[m].t != kNone && dot(requests[m].n, requests[k].n) > kSameNormal) {
+            if (requests[m].t != kNone && requests[m].other == other &&
+                dot(requests[m].n, requests[k].n) > kSameNormal) {
               nsum += requests[m].n;
               requests[m].t = kNone;
             }
@@ -640,7 +709,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
           const Index src = requests[k].source;
           const Vec2 nn = normalized(nsum);
           const Metric2& ms = tri.met[src];
-          const Vec2 d0 = choose_direction(ms, nn, opt.aligned);
+          const Vec2 d0 = choose_direction(ms, nn, opt.aligned, other);
           // A first guess with the source's metric: when it already lands clearly too close
           // to a vertex (fronts meeting, or the neighbour's point of this generation), the
           // iterated placement and its step check would be wasted. (Off, nothing to compute.)
@@ -660,7 +729,7 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
           LocateHint h = tri.hint[src];
           const Context::BendScope bend(ctx, tri.bend_at(src));
           Placement1 pl = place_point(ctx, tri.xy[src], tri.met[src], tri.lm[src], h,
-                                      normalized(nsum), 1.0, opt.aligned);
+                                      normalized(nsum), 1.0, opt.aligned, other);
           cands.push_back({pl.p, src, requests[k].t, 1, true});
         }
         i = j;

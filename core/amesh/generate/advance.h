@@ -40,11 +40,13 @@ struct Placement1 {
   Vec2 dir;
   bool shortened = false;
 };
+// `other`: a wall's second pass (advance.cc, kAlongWall): where the step along the eigenvector
+// nearest n in the metric would run nearly along the edge perp(n) there, the other eigenvector.
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, LocateHint& hint, Vec2 n,
-                       double target, bool aligned);
+                       double target, bool aligned, bool other = false);
 // The same with ms.log() given (a vertex's Tri::lm): no logarithm to compute again.
 Placement1 place_point(Context& ctx, Vec2 s, const Metric2& ms, const Sym2& ms_log,
-                       LocateHint& hint, Vec2 n, double target, bool aligned);
+                       LocateHint& hint, Vec2 n, double target, bool aligned, bool other = false);
 
 // Per-vertex scratch of advance_front(), kept from one call to the next: the fill's seeded calls
 // at 1M vertices each cleared ~70 MB of fresh pages for it (their first new vertex is numbered

@@ -880,6 +880,30 @@ TEST(Adapt, RepairSplitsFansAtAWallInTheBendCappedMetric) {
   EXPECT_TRUE(r->warnings.empty());
 }
 
+// A ring layer (radial size 1.5e-4 at r = 0.46 about (0, -0.06), long size 0.032) across a
+// channel 0.05 high, narrower than the coarse size: no front crosses the layer there, and the
+// placements from the walls inside it stepped along its fine direction, nearly along the
+// walls in the metric, each refused as too close to them; the fill then made the whole layer,
+// in no order. The walls' second pass (advance.cc, kAlongWall) steps along the layer from
+// them. Observed: 0.54% of angles above 160 degrees (3437 vertices); 17.5% before.
+TEST(Adapt, LayerAcrossANarrowChannelIsMeshedFromItsWalls) {
+  auto f = std::make_shared<test::FnField>([](Vec2 p) {
+    const Vec2 q = p - Vec2{0.0, -0.06};
+    const double r = norm(q), a = 10 * std::abs(0.46 - r);
+    const double h1 = std::min(1.5e-4 * std::pow(5.0, a), 0.1);
+    const double h2 = std::min(0.032 * std::pow(2.0, a), 0.1);
+    return Metric2::from_sizes(h1, h2, std::atan2(q.y, q.x));  // h1 along the radius
+  });
+  auto r = adapt({Domain::rectangle({0, 0}, {1, 0.05}), f});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  EXPECT_LE(r->report.edge_length.max, 2.0);
+  ::testing::Test::RecordProperty("channel_layer_pct_gt160",
+                                  std::to_string(r->report.angles.pct_gt160));
+  EXPECT_LE(r->report.angles.pct_gt160, 2.0);
+  EXPECT_LE(r->report.angles.pct_gt120, 3.0);
+}
+
 // P1 interpolation error of chi's function on its mesh, as ../shared/eval/interp_error.py
 // computes it (a level-8 barycentric lattice per triangle). The largest errors were in
 // triangles with every edge near 1.7 where fronts met (the fill split only edges above 1.8:

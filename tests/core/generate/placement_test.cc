@@ -122,6 +122,34 @@ TEST(Placement, IsotropicOrNotAlignedKeepsTheNormal) {
   }
 }
 
+// A wall along x crossing a layer whose fine direction (size 0.0002) is 8 degrees from x and
+// whose long size is 0.02: the eigenvector nearest the wall's normal (0, 1) in the metric is the
+// fine one (cosine weight sin 8 / 0.0002 = 696 against cos 8 / 0.02 = 50), whose step runs
+// nearly along the wall in the metric (the wall's direction is within 0.1 degree of it there):
+// a point 0.14 h1 off the wall. The second pass (other = true) steps along the long direction.
+TEST(Placement, WallPassStepsAlongTheOtherEigenvectorWhereTheFirstRunsAlongTheWall) {
+  const double th = 8 * kPi / 180;
+  const Metric2 m = Metric2::from_sizes(0.0002, 0.02, th);  // 0.0002 along (cos 8, sin 8)
+  const Vec2 n{0, 1};
+  test::Ctx c(test::constant_field(m));
+  const Vec2 s{0.3, 0.7};
+  LocateHint h1, h2;
+  const gen::Placement1 first = gen::place_point(c.ctx, s, m, h1, n, 1.0, true);
+  const gen::Placement1 second = gen::place_point(c.ctx, s, m, h2, n, 1.0, true, true);
+  expect_vec(first.dir, at_angle(8), 1e-12, "first pass: the fine eigenvector");
+  expect_vec(second.dir, at_angle(98), 1e-12, "second pass: the long one");
+  EXPECT_NEAR(m.length(second.p - s), 1.0, 1e-9);
+  EXPECT_GT(second.p.y - s.y, 0.019);  // away from the wall by about the long size
+  EXPECT_LT(first.p.y - s.y, 0.0001);
+  // A normal along the fine direction (a front along the layer): the same either way.
+  const Vec2 along = at_angle(8);
+  LocateHint h3, h4;
+  const gen::Placement1 a = gen::place_point(c.ctx, s, m, h3, along, 1.0, true);
+  const gen::Placement1 b = gen::place_point(c.ctx, s, m, h4, along, 1.0, true, true);
+  EXPECT_EQ(a.p.x, b.p.x);
+  EXPECT_EQ(a.p.y, b.p.y);
+}
+
 // Coarse isotropic size 0.1 except in the band lo <= x <= lo + 0.01, where the size is 0.001:
 // a feature narrower than the coarse step. A step along +x from x = 0 of length 0.1 would
 // jump over it.
