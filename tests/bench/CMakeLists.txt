@@ -19,7 +19,8 @@ add_test(NAME stress_sweep COMMAND amesh_stress --seeds 60 --strict)
 add_test(NAME stress_sweep_shapes COMMAND amesh_stress --shapes more --seeds 40 --strict)
 add_test(NAME stress_thin_shock COMMAND amesh_stress --first 749 --seeds 1 --strict)
 # stress_rings: 30 curved layers finer than their long size allows (--kind rings); the mean
-# share of angles above 160 degrees is 1.20% with AdaptOptions::bend_limit, 13.4% without.
+# share of angles above 160 degrees is 0.31% with AdaptOptions::bend_limit, 12.9% without
+# (1.20% and 13.4% before the walls' second pass).
 add_test(NAME stress_rings COMMAND amesh_stress --kind rings --seeds 30 --strict
                                    --max-mean-gt160 3)
 set_tests_properties(stress_sweep stress_sweep_shapes stress_thin_shock stress_rings
