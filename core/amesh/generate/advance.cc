@@ -538,19 +538,15 @@ class FrontQueue {
   // `parent`: the level of the generation whose points made f (INT_MAX: none).
   void push(const Tri& tri, const FrontEdge& f, int parent = INT_MAX) {
     const Vec2 n = normalized(perp(tri.xy[f.b] - tri.xy[f.a]));
-    const double l2 = std::max(tri.met[f.a].length2(n), tri.met[f.b].length2(n));
+    push_at(f, std::max(tri.met[f.a].length2(n), tri.met[f.b].length2(n)), parent);
+  }
+  // f at the level of a step of size l2^-1/2 (a wall's second pass, kAlongWall, gives the
+  // other eigenvector's eigenvalue).
+  void push_at(const FrontEdge& f, double l2, int parent = INT_MAX) {
     // h = l2^-1/2, log2 h = -0.5 log2 l2
     const double level = std::floor(-0.5 * std::log2(std::max(l2, 1e-300)) * kLevelsPerOctave);
     int i = static_cast<int>(std::clamp(level, -kOffset + 0.0, kOffset - 1.0)) + kOffset;
     if (parent < INT_MAX - kCarry) i = std::min(i, parent + kCarry);
-    buckets_[static_cast<std::size_t>(i)].push_back(f);
-    ++size_;
-    first_ = std::min(first_, static_cast<std::size_t>(i));
-  }
-  // f at the level of a step of size lambda^-1/2 (a wall's second pass, kAlongWall).
-  void push_at(const FrontEdge& f, double lambda) {
-    const double level = std::floor(-0.5 * std::log2(std::max(lambda, 1e-300)) * kLevelsPerOctave);
-    const int i = static_cast<int>(std::clamp(level, -kOffset + 0.0, kOffset - 1.0)) + kOffset;
     buckets_[static_cast<std::size_t>(i)].push_back(f);
     ++size_;
     first_ = std::min(first_, static_cast<std::size_t>(i));
@@ -622,7 +618,8 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
   for (const FrontEdge& f : front) queue.push(tri, f);
   if (!seeds && ap && opt.aligned) {
     // The walls' second pass (kAlongWall), at the level of the other eigenvector's step (the
-    // coarser of the two ends'): the edges whose placement from either end runs along them.
+    // finer of the two ends', as push() takes): the edges whose placement from either end runs
+    // along them.
     for (const FrontEdge& f : front) {
       const Vec2 n = normalized(perp(tri.xy[f.b] - tri.xy[f.a]));
       double lambda = 0;
