@@ -1193,8 +1193,9 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
   // placed: the field's own long size, which no BendScope caps here, is up to several times
   // theirs across a curved layer. A thin ring layer meeting a wall near right angles leaves a
   // strip 0.6 of the capped size tall between the wall's points and a row, crossed by fans of
-  // edges up to 49 long (test Adapt.RepairSplitsFansAtAWallInTheBendCappedMetric); every split
-  // point there was 0.04-0.12 from the wall in the field's metric, and the fans stayed.
+  // long edges; every split point there was 0.04-0.12 from the wall in the field's metric, and
+  // the fans stayed: 16 of 40 rings about points near the square's corner kept edges of
+  // 2.3-129 (test Adapt.RepairSplitsFansAtAWallInTheBendCappedMetric: 23.7), none now.
   ins.set_own_metric_near(true);
   struct Long {
     double len;

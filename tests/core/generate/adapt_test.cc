@@ -826,6 +826,18 @@ TEST(Adapt, FrontsMeetOutsideAShocksCore) {
   EXPECT_LE(r->report.edge_length.max, 2.0);
 }
 
+// The circle case's metric with other sizes and centre (amesh_stress --kind rings): radial size
+// h1 at radius R about c (x5 per 0.1 away from R), tangential h2 (x2 per 0.1), both up to 0.1.
+std::shared_ptr<const MetricField> ring_field(Vec2 c, double R, double h1, double h2) {
+  return std::make_shared<test::FnField>([=](Vec2 p) {
+    const Vec2 q = p - c;
+    const double r = norm(q), a = 10 * std::abs(R - r);
+    return Metric2::from_sizes(std::min(h1 * std::pow(5.0, a), 0.1),
+                               std::min(h2 * std::pow(2.0, a), 0.1),
+                               std::atan2(q.y, q.x));  // h1 along the radius
+  });
+}
+
 // The circle case's layer four times thinner (radial size 5e-4 at r = 0.75, tangential 0.05):
 // a straight edge of 0.05 along it turns 0.067 away from it, 6.7 radial sizes at its ends, so
 // the metric asks for edges no straight-sided mesh has. Without the bend cap the rows of the
@@ -834,12 +846,7 @@ TEST(Adapt, FrontsMeetOutsideAShocksCore) {
 // 1.75 sqrt(R h1) = 0.034 at the core) the layer is meshed in rows and columns. Observed:
 // 0.36% above 160 with the cap (98.2% aligned, 8769 vertices), 8.6% without (93.1%, 7405).
 TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
-  auto f = std::make_shared<test::FnField>([](Vec2 p) {
-    const double r = std::hypot(p.x, p.y), th = std::atan2(p.y, p.x), a = 10 * std::abs(0.75 - r);
-    const double h1 = std::min(5e-4 * std::pow(5.0, a), 0.1);
-    const double h2 = std::min(0.05 * std::pow(2.0, a), 0.1);
-    return Metric2::from_sizes(h1, h2, th);  // h1 along the radius
-  });
+  const auto f = ring_field({0, 0}, 0.75, 5e-4, 0.05);
   auto r = adapt({Domain::unit_square(), f});
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
   EXPECT_TRUE(r->report.validity.ok);
@@ -855,22 +862,16 @@ TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
   EXPECT_GE(r0->report.angles.pct_gt160, 4.0);  // the contrast: the cap is what does it
 }
 
-// A ring layer as thin as the bend cap binds on (radial size 1.2e-4 at r = 0.31 about
-// (-0.1, -0.1)) meets the square's walls near right angles: the wall's points are spaced by the
-// radial size and the rows of the mesh come within 0.6 of the capped tangential size of the
-// wall, a strip no point fits in, crossed by fans of long edges where the rows' columns are
-// wider than the wall's. The repair splits them at points whose closeness it measures in their
-// own capped metric, as the vertices around were placed. In the field's own metric (tangential
-// size 0.1, no cap) every split point there was within 0.25 of the wall, and the fans stayed.
-// Observed: max 1.69; 49.0 when the repair measured that closeness in the field's metric.
+// A ring layer as thin as the bend cap binds on (radial size 2e-4 at r = 0.31 about (0, 0.1))
+// meets the square's walls near right angles: the wall's points are spaced by the radial size
+// and the rows of the mesh come within 0.6 of the capped tangential size of the wall, a strip
+// no point fits in, crossed by fans of long edges where the rows' columns are wider than the
+// wall's. The repair splits them at points whose closeness it measures in their own capped
+// metric, as the vertices around were placed. In the field's own metric (tangential size 0.1,
+// no cap) every split point there was within 0.25 of the wall, and the fans stayed.
+// Observed: max 1.70; 23.7 when the repair measured that closeness in the field's metric.
 TEST(Adapt, RepairSplitsFansAtAWallInTheBendCappedMetric) {
-  auto f = std::make_shared<test::FnField>([](Vec2 p) {
-    const Vec2 q = p - Vec2{-0.1, -0.1};
-    const double r = norm(q), a = 10 * std::abs(0.31 - r);
-    const double h1 = std::min(1.2e-4 * std::pow(5.0, a), 0.1);
-    const double h2 = std::min(0.072 * std::pow(2.0, a), 0.1);
-    return Metric2::from_sizes(h1, h2, std::atan2(q.y, q.x));  // h1 along the radius
-  });
+  const auto f = ring_field({0.0, 0.1}, 0.31, 2e-4, 0.072);
   auto r = adapt({Domain::unit_square(), f});
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
   EXPECT_TRUE(r->report.validity.ok);
@@ -887,13 +888,7 @@ TEST(Adapt, RepairSplitsFansAtAWallInTheBendCappedMetric) {
 // in no order. The walls' second pass (advance.cc, kAlongWall) steps along the layer from
 // them. Observed: 0.54% of angles above 160 degrees (3437 vertices); 17.5% before.
 TEST(Adapt, LayerAcrossANarrowChannelIsMeshedFromItsWalls) {
-  auto f = std::make_shared<test::FnField>([](Vec2 p) {
-    const Vec2 q = p - Vec2{0.0, -0.06};
-    const double r = norm(q), a = 10 * std::abs(0.46 - r);
-    const double h1 = std::min(1.5e-4 * std::pow(5.0, a), 0.1);
-    const double h2 = std::min(0.032 * std::pow(2.0, a), 0.1);
-    return Metric2::from_sizes(h1, h2, std::atan2(q.y, q.x));  // h1 along the radius
-  });
+  const auto f = ring_field({0.0, -0.06}, 0.46, 1.5e-4, 0.032);
   auto r = adapt({Domain::rectangle({0, 0}, {1, 0.05}), f});
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
   EXPECT_TRUE(r->report.validity.ok);
