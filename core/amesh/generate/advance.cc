@@ -1330,6 +1330,40 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
           if (sp->short_parts)
             x = ins.try_insert(sp->p, t, tri.hint[e.a], 0.35 * shrink, 0.25 * shrink);
         }
+        // An edge grazing into a shock's core from a coarse vertex carries its 8-point measure
+        // at the quadrature point next to the core, and the points above all lie among the
+        // core's rows. Points at fixed fractions of the edge (sixteenths, and halvings towards
+        // either end), where one part is short and the other shorter than the edge (the next
+        // round splits it again), the split with the shorter longer part first.
+        if (x == kNone) {
+          struct Scan {
+            double worst;
+            Vec2 p;
+          };
+          std::vector<Scan> scan;
+          const auto consider = [&](double f) {
+            const Vec2 p = pa + d * f;
+            LocateHint ha = tri.hint[e.a], hb = tri.hint[e.b];
+            const double la = edge_length(ctx.field(), pa, p, ha, 8);
+            const double lb = edge_length(ctx.field(), p, pb, hb, 8);
+            if (std::min(la, lb) <= kRepairLong && std::max(la, lb) < 0.9 * e.len)
+              scan.push_back({std::max(la, lb), p});
+          };
+          for (int k = 1; k < 16; ++k) consider(k / 16.0);
+          for (double f : {1.0 / 32, 1.0 / 64, 1.0 / 128}) {
+            consider(f);
+            consider(1 - f);
+          }
+          std::stable_sort(scan.begin(), scan.end(),
+                           [](const Scan& p, const Scan& q) { return p.worst < q.worst; });
+          for (double shrink : {0.5, 0.25}) {
+            for (const Scan& sc : scan) {
+              x = ins.try_insert(sc.p, t, tri.hint[e.a], 0.35 * shrink, 0.25 * shrink);
+              if (x != kNone) break;
+            }
+            if (x != kNone) break;
+          }
+        }
       }
       if (x != kNone) {
         fresh.push_back(x);

@@ -494,6 +494,49 @@ TEST(Adapt, CurvedShockNearAHoleKeepsEdgesBelowTwo) {
   }
 }
 
+// A circular shock of radius 0.787 about (-0.238, 0.832) whose core (normal size 1.04e-4, a
+// Gaussian of half-width 3.7e-3) is twenty times narrower than the coarse size 0.083, between
+// three holes (a case of amesh_stress --kind cshock, seed 162). Coarse vertices fan into the
+// core at grazing angles: an edge from one of them to a core vertex carries its whole 8-point
+// measure (2.19) at the quadrature point next to the core, and every split point that measure
+// or the walk proposes lies within the core's rows. The repair then scans the edge at fixed
+// fractions for a split with a short part. Observed max 8-point length: 2.19 before, 1.89.
+TEST(Adapt, EdgeGrazingIntoAShocksCoreIsSplit) {
+  const Vec2 o{-0.23766127095797285, 0.83191077286133153};
+  const double R = 0.78676268210227085, hn = 1.0377866003029158e-4, w = 3.676396439460211e-3,
+               hmax = 0.082831393982703019;
+  auto f = std::make_shared<test::FnField>([=](Vec2 p) {
+    const Vec2 q = p - o;
+    const double r = std::max(1e-12, norm(q)), d = (r - R) / w;
+    const double h = hn + (hmax - hn) * (1 - std::exp(-d * d));
+    const Vec2 n = q * (1 / r), t{-n.y, n.x};
+    const double a = 1 / (h * h), b = 1 / (hmax * hmax);
+    return Metric2::from_sym(Sym2{a * n.x * n.x + b * t.x * t.x, a * n.x * n.y + b * t.x * t.y,
+                                  a * n.y * n.y + b * t.y * t.y});
+  });
+  Domain d = Domain::unit_square();
+  const struct {
+    Vec2 c;
+    double r;
+    int n;
+  } holes[] = {{{0.71616537805937341, 0.18308424106689425}, 0.061043217868601951, 27},
+               {{0.79137934665577192, 0.76330057407033047}, 0.092190684362317685, 30},
+               {{0.33794859943501304, 0.4345197561732872}, 0.059353394736180176, 44}};
+  for (const auto& h : holes) {
+    BoundaryLoop l;
+    for (int i = 0; i < h.n; ++i) {
+      const double a = -2 * kPi * i / h.n;
+      l.points.push_back({h.c.x + h.r * std::cos(a), h.c.y + h.r * std::sin(a)});
+    }
+    d.loops.push_back(l);
+  }
+  auto r = adapt({d, f});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  ::testing::Test::RecordProperty("grazing_max_lm", std::to_string(r->report.edge_length.max));
+  EXPECT_LE(r->report.edge_length.max, 2.0);
+}
+
 // The 48 thin straight shocks of the two tests below: a Gaussian dip of the normal size to hn,
 // of half-width w, across the unit square at angle `ang` through (0.5, off); size 0.08 along.
 template <typename F>
