@@ -340,6 +340,7 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
                      {"rejected_outside", static_cast<double>(stats.rejected_outside)},
                      {"fill_inserted", static_cast<double>(stats.fill_inserted)},
                      {"merged", static_cast<double>(stats.merged)},
+                     {"columns_dropped", static_cast<double>(stats.columns_dropped)},
                      {"flips", static_cast<double>(stats.flips)},
                      {"scaffold_inserted", static_cast<double>(stats.scaffold_inserted)},
                      {"scaffold_removed", static_cast<double>(stats.scaffold_removed)}};

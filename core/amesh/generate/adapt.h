@@ -86,7 +86,7 @@ struct AdaptResult {
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;  // where the metric could not be met
   // What the generator did: generations, proposed, inserted, rejected_close, rejected_outside,
-  // fill_inserted, merged, flips, scaffold_inserted, scaffold_removed.
+  // fill_inserted, merged, columns_dropped, flips, scaffold_inserted, scaffold_removed.
   std::vector<std::pair<std::string, double>> counters;
 };
 

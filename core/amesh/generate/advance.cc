@@ -22,6 +22,18 @@ constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal 
 constexpr double kQuickClose =
     0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
+// Two points of one generation from neighbouring vertices of a row, too close to each other,
+// where the metric is anisotropic (at least this ratio at the first, as evaluate.py counts
+// anisotropic edges) and the two steps were nearly parallel (cosine above kColumnSameStep): the
+// row drops a column there, as a layer whose long size grows away from its wall must. The first
+// point stays above its own source. Their midpoint, above the middle of the row's edge, made
+// every triangle of the next row there flat in a thin layer (an apex over the middle of an
+// edge 100 times longer than the triangle is tall has an angle near 180 degrees), where the
+// column's end costs one such angle: a cylinder's layer with first cells of 1e-5 had 3.0% of
+// its angles above 160 degrees and has 1.05%. Fronts that meet (steps far from parallel) still
+// meet at the midpoint: the rows from both walls of a narrow channel share its middle row.
+constexpr double kColumnAniso = 2.0;
+constexpr double kColumnSameStep = 0.9;
 // A wall that crosses a layer steeply lies nearly along the layer's fine direction in the
 // metric: the placement from its points along that direction (the eigenvector nearest its
 // normal in the metric) runs along the wall, and each candidate is refused as too close to it.
@@ -587,6 +599,17 @@ class FrontQueue {
   std::size_t popped_ = 0;
 };
 
+// Whether the point p of this generation from `source`, refused as too close to y (also of this
+// generation, from another vertex), ends a column of its row rather than meeting another front
+// (kColumnAniso, kColumnSameStep).
+bool drops_a_column(const Tri& tri, const AdvanceScratch& per_vertex, Index y, Vec2 p,
+                    Index source) {
+  const Index sy = per_vertex.source_of(y);
+  if (sy == kNone || tri.met[y].anisotropy() < kColumnAniso) return false;
+  const Vec2 dy = tri.xy[y] - tri.xy[sy], dp = p - tri.xy[source];
+  return dot(dy, dp) > kColumnSameStep * norm(dy) * norm(dp);
+}
+
 }  // namespace
 
 Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vector<Index>* seeds,
@@ -792,10 +815,13 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       } else if (c.source != kNone) {
         // Too close to a point of this generation from another vertex: both become their
         // midpoint, whichever came first (so mirror images of a symmetric input are merged
-        // alike, not decided by the order of the vertex numbers).
+        // alike, not decided by the order of the vertex numbers), but for a row that drops a
+        // column (kColumnAniso).
         const Index y = ins.last_near();
         if (y != kNone && per_vertex.born_elsewhere(y, stats.generations, c.source)) {
-          if (ins.try_move(y, (tri.xy[y] + c.p) * 0.5)) {
+          if (drops_a_column(tri, per_vertex, y, c.p, c.source)) {
+            ++stats.columns_dropped;
+          } else if (ins.try_move(y, (tri.xy[y] + c.p) * 0.5)) {
             ++stats.merged;
             moved.push_back(y);
           }

@@ -27,7 +27,8 @@ struct AdvanceStats {
   std::int64_t generations = 0;
   std::int64_t proposed = 0, inserted = 0, rejected_close = 0, rejected_outside = 0;
   std::int64_t fill_inserted = 0;
-  std::int64_t merged = 0;  // candidates merged with a point of the same generation
+  std::int64_t merged = 0;           // candidates merged with a point of the same generation
+  std::int64_t columns_dropped = 0;  // candidates dropped where a row ends a column
   std::int64_t flips = 0;
   std::int64_t scaffold_inserted = 0, scaffold_removed = 0;
 };
@@ -86,6 +87,11 @@ class AdvanceScratch {
     const auto i = static_cast<std::size_t>(x);
     if (i >= born_.size()) born_.resize(i + i / 8 + 16, Born{});
     born_[i] = {static_cast<std::uint32_t>(generation), source};
+  }
+  // The vertex x was placed from (kNone: unknown, or not placed by the front).
+  Index source_of(Index x) const {
+    const auto i = static_cast<std::size_t>(x);
+    return i < born_.size() ? born_[i].source : kNone;
   }
   // True when x was inserted in `generation` from another source than `source`.
   bool born_elsewhere(Index x, std::int64_t generation, Index source) const {

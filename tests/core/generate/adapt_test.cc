@@ -785,6 +785,46 @@ TEST(Adapt, BoundaryLayerAroundAnAirfoil) {
   }
 }
 
+// A boundary layer about a cylinder of radius 0.1 (a polygon of 2000 points, whose chords sag
+// 1.2e-7 below the circle) in the box [-0.5, 0.5]^2: normal size 1e-5 at the wall growing by 0.2
+// per unit distance, tangential 0.05 growing likewise, both capped at 0.1. The bend cap keeps
+// the tangential size near 1.75 sqrt(R h), so it grows with the normal size and the rows drop
+// columns on the way out; where two points of a row from neighbouring columns came too close,
+// both went to their midpoint, over the middle of the row's edge below: the next row's
+// triangles there were all flat (apexes over the middle of edges ~100 times longer than the
+// triangles are tall). The row now ends the column, keeping the first point over its own
+// source. Observed: 3.1% of the angles above 160 degrees before, 1.2% after.
+TEST(Adapt, BoundaryLayerAboutACylinderDropsColumnsCleanly) {
+  const double rc = 0.1;
+  auto f = std::make_shared<test::FnField>([rc](Vec2 p) {
+    const double r = std::max(1e-12, norm(p)), d = std::max(0.0, r - rc);
+    const double hn = std::min(0.1, 1e-5 + 0.2 * d);
+    const double ht = std::max(hn, std::min(0.1, 0.05 + 0.2 * d));
+    const Vec2 n = p * (1 / r), t{-n.y, n.x};
+    const double a = 1 / (hn * hn), b = 1 / (ht * ht);
+    return Metric2::from_sym(Sym2{a * n.x * n.x + b * t.x * t.x, a * n.x * n.y + b * t.x * t.y,
+                                  a * n.y * n.y + b * t.y * t.y});
+  });
+  Domain d = Domain::rectangle({-0.5, -0.5}, {0.5, 0.5});
+  BoundaryLoop hole;
+  for (int i = 0; i < 2000; ++i) {
+    const double a = -2 * kPi * i / 2000;
+    hole.points.push_back({rc * std::cos(a), rc * std::sin(a)});
+  }
+  d.loops.push_back(hole);
+  auto r = adapt({d, f});
+  ASSERT_TRUE(r.has_value()) << r.status().to_string();
+  EXPECT_TRUE(r->report.validity.ok);
+  EXPECT_LE(r->report.edge_length.max, 2.0);
+  ::testing::Test::RecordProperty("cylinder_pct_gt160", std::to_string(r->report.angles.pct_gt160));
+  EXPECT_LE(r->report.angles.pct_gt160, 1.8);
+  EXPECT_GE(r->report.alignment.pct_within_10deg, 95.0);
+  double dropped = 0;
+  for (const auto& [k, v] : r->counters)
+    if (k == "columns_dropped") dropped = v;
+  EXPECT_GT(dropped, 0.0);
+}
+
 // Boundary layers on all four walls of the square, each point taking the layer of its nearest
 // wall (normal size 1e-4 growing by 0.1 or 0.3, tangential 0.01 growing by 0.5): the metric is
 // discontinuous across each corner's bisector, fine across the bottom wall on one side and
