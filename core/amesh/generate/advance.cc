@@ -1339,11 +1339,17 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
           bool short_parts;
         };
         const Vec2 pb = tri.xy[e.b];
+        // The 8-point measures of the edge's two parts when split at p.
+        const auto parts = [&](Vec2 p) {
+          LocateHint ha = tri.hint[e.a], hb = tri.hint[e.b];
+          return std::pair{edge_length(ctx.field(), pa, p, ha, 8),
+                           edge_length(ctx.field(), p, pb, hb, 8)};
+        };
         const auto split = [&](double f) {
-          LocateHint h = tri.hint[e.a], ha = tri.hint[e.a], hb = tri.hint[e.b];
+          LocateHint h = tri.hint[e.a];
           const Vec2 p = pa + d * edge_length_split(ctx.field(), pa, pb, h, f, 8);
-          return Split{p, edge_length(ctx.field(), pa, p, ha, 8) <= kRepairLong &&
-                              edge_length(ctx.field(), p, pb, hb, 8) <= kRepairLong};
+          const auto [la, lb] = parts(p);
+          return Split{p, la <= kRepairLong && lb <= kRepairLong};
         };
         const Split third = split(1.0 / 3.0), two_thirds = split(2.0 / 3.0), middle = split(0.5);
         const std::pair<const Split*, double> tries[] = {{&third, 0.5},
@@ -1369,9 +1375,7 @@ int repair_long_edges(Tri& tri, Context& ctx, AdvanceStats& stats, const KeySet*
           std::vector<Scan> scan;
           const auto consider = [&](double f) {
             const Vec2 p = pa + d * f;
-            LocateHint ha = tri.hint[e.a], hb = tri.hint[e.b];
-            const double la = edge_length(ctx.field(), pa, p, ha, 8);
-            const double lb = edge_length(ctx.field(), p, pb, hb, 8);
+            const auto [la, lb] = parts(p);
             if (std::min(la, lb) <= kRepairLong && std::max(la, lb) < 0.9 * e.len)
               scan.push_back({std::max(la, lb), p});
           };
