@@ -674,8 +674,8 @@ TEST(Adapt, CurvedShocksMeetingAWallKeepEdgesBelowTwo) {
   EXPECT_LE(worst, 2.5);
 }
 
-// chi on the L-shape: the reentrant corner cuts both fronts. Observed: 4474 vertices, max
-// 1.92 (2.27 before the last-resort flips), 4.3% of angles above 120 degrees.
+// chi on the L-shape: the reentrant corner cuts both fronts. Observed: 5026 vertices, max
+// 1.88 (2.27 before the last-resort flips), 4.1% of angles above 120 degrees.
 TEST(Adapt, ChiOnTheLShapeKeepsEdgesBelowTwo) {
   AdaptResult res;
   check_adapt("l_chi", l_shape(), analytic("chi"), 75, {}, &res, 75);
@@ -725,8 +725,9 @@ TEST(Adapt, WavyLayerBetweenTwoHolesKeepsEdgesBelowTwo) {
 // meets itself at the trailing edge, a corner of about 16 degrees. With every profile point a
 // corner (the boundary checked to 1e-12 by check_adapt) and without flags (a smooth curve
 // resampled by chords between its corners: vertices on it, the trailing edge kept). Observed
-// (flagged / not): 4390 / 4432 vertices, 2.50 / 2.30% of the angles above 120, 0.79 / 0.60%
-// above 160, max 1.96 / 1.99, 87.0 / 86.0% aligned.
+// (flagged / not): 4393 / 4421 vertices, 1.69 / 1.38% of the angles above 120, 0.82 / 0.44%
+// above 160, max 1.99 / 1.99, 88.2 / 87.0% aligned (2.30 / 2.27%, 0.80 / 0.60% and 87.2 /
+// 86.1% before rows dropped columns rather than merging two points at their midpoint).
 TEST(Adapt, BoundaryLayerAroundAnAirfoil) {
   constexpr int n = 100;
   const double ca = std::cos(4 * kPi / 180), sa = std::sin(4 * kPi / 180);
@@ -927,7 +928,7 @@ std::shared_ptr<const MetricField> ring_field(Vec2 c, double R, double h1, doubl
 // fronts stopped where their edges grew too long and the fill split them into columns with no
 // order: 8.6% of the angles above 160 degrees. With it (tangential size capped at
 // 1.75 sqrt(R h1) = 0.034 at the core) the layer is meshed in rows and columns. Observed:
-// 0.36% above 160 with the cap (98.2% aligned, 8769 vertices), 8.6% without (93.1%, 7405).
+// 0.31% above 160 with the cap (0.36% before rows dropped columns), 8.6% without.
 TEST(Adapt, BendCapKeepsRowsAlongAThinCurvedLayer) {
   const auto f = ring_field({0, 0}, 0.75, 5e-4, 0.05);
   auto r = adapt({Domain::unit_square(), f});
