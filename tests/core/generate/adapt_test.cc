@@ -524,10 +524,7 @@ TEST(Adapt, EdgeGrazingIntoAShocksCoreIsSplit) {
                {{0.33794859943501304, 0.4345197561732872}, 0.059353394736180176, 44}};
   for (const auto& h : holes) {
     BoundaryLoop l;
-    for (int i = 0; i < h.n; ++i) {
-      const double a = -2 * kPi * i / h.n;
-      l.points.push_back({h.c.x + h.r * std::cos(a), h.c.y + h.r * std::sin(a)});
-    }
+    l.points = test::circle(h.c, h.r, h.n, /*cw=*/true);
     d.loops.push_back(l);
   }
   auto r = adapt({d, f});
@@ -808,10 +805,7 @@ TEST(Adapt, BoundaryLayerAboutACylinderDropsColumnsCleanly) {
   });
   Domain d = Domain::rectangle({-0.5, -0.5}, {0.5, 0.5});
   BoundaryLoop hole;
-  for (int i = 0; i < 2000; ++i) {
-    const double a = -2 * kPi * i / 2000;
-    hole.points.push_back({rc * std::cos(a), rc * std::sin(a)});
-  }
+  hole.points = test::circle({0, 0}, rc, 2000, /*cw=*/true);
   d.loops.push_back(hole);
   auto r = adapt({d, f});
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
