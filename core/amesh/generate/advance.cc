@@ -234,21 +234,16 @@ class Inserter {
     }
     LocateHint h = hint_seed;
     const Metric2 m0 = ctx_.raw_metric(p, h);
+    // Closeness in the vertex's own metric (its bend probe first), or in the scope's cap, with
+    // no probe for a candidate refused.
     float rate = 0;
     Metric2 mp;
-    if (own_metric_near_) {  // the vertex's own metric (its bend probe) before the check
-      mp = ctx_.vertex_metric(p, m0, h, &rate);
-      if (too_near(p, mp, w.tri, too_close, edge_close)) {
-        ++stats_.rejected_close;
-        return kNone;
-      }
-    } else {  // the scope's cap: no probe for a candidate refused
-      if (too_near(p, ctx_.capped(m0), w.tri, too_close, edge_close)) {
-        ++stats_.rejected_close;
-        return kNone;
-      }
-      mp = ctx_.vertex_metric(p, m0, h, &rate);
+    if (own_metric_near_) mp = ctx_.vertex_metric(p, m0, h, &rate);
+    if (too_near(p, own_metric_near_ ? mp : ctx_.capped(m0), w.tri, too_close, edge_close)) {
+      ++stats_.rejected_close;
+      return kNone;
     }
+    if (!own_metric_near_) mp = ctx_.vertex_metric(p, m0, h, &rate);
     const Index x = tri_.add_vertex(p, mp, h, 0);
     tri_.set_bend(x, rate);
     stack_.clear();
