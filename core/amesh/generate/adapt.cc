@@ -398,8 +398,10 @@ Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOption
         metrics[i] = metrics[i].clipped(options.hmin, options.hmax);
     }
     AMESH_RETURN_IF_ERROR(apply_gradation(pre.mesh, metrics, options.gradation));
-    AMESH_ASSIGN_OR_RETURN(auto bg,
-                           BackgroundField::create(std::move(pre.mesh), std::move(metrics)));
+    // The first mesh is unit in the metric, so neighbouring sizes differ little and the
+    // paper's interpolation serves; it keeps the analytic cases' meshes as they were.
+    AMESH_ASSIGN_OR_RETURN(auto bg, BackgroundField::create(std::move(pre.mesh), std::move(metrics),
+                                                            MetricInterpolation::kLogEuclidean));
     field = std::make_shared<GradedField>(std::shared_ptr<const MetricField>(std::move(bg)),
                                           *input.metric);
     clock.lap("gradation");

@@ -60,7 +60,7 @@ bool walk_from_hint(const Mesh& mesh, Vec2 p, Index hint, Index* t_out,
 }  // namespace
 
 Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
-    Mesh mesh, std::vector<Metric2> metrics) {
+    Mesh mesh, std::vector<Metric2> metrics, MetricInterpolation interpolation) {
   const Index nv = mesh.num_vertices();
   if (metrics.size() != mesh.xy.size()) {
     return invalid_argument("background field: " + std::to_string(metrics.size()) +
@@ -111,17 +111,17 @@ Expected<std::shared_ptr<const BackgroundField>> BackgroundField::create(
       return invalid_argument(os.str());
     }
   }
-  std::vector<Sym2> logs(metrics.size());
+  std::vector<Sym2> stored(metrics.size());
   for (Index v = 0; v < nv; ++v) {
     if (!metrics[v].is_spd()) {  // validate()'s test; its message names the vertex
       AMESH_RETURN_IF_ERROR(
           metrics[v].validate("background field: metric at vertex " + std::to_string(v)));
     }
-    logs[v] = sym_log(metrics[v]);
+    stored[v] = to_interpolated(interpolation, metrics[v]);
   }
   AMESH_RETURN_IF_ERROR(build_adjacency(mesh).with_context("background field"));
   return std::shared_ptr<const BackgroundField>(
-      new BackgroundField(std::move(mesh), std::move(metrics), std::move(logs)));
+      new BackgroundField(std::move(mesh), std::move(metrics), std::move(stored), interpolation));
 }
 
 Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
@@ -144,13 +144,14 @@ Metric2 BackgroundField::at(Vec2 p, LocateHint& hint) const {
   }
   hint.triangle = t;
   const auto& v = mesh_.tri[t];
-  const Sym2 l = logs_[v[0]] * w[0] + logs_[v[1]] * w[1] + logs_[v[2]] * w[2];
-  return sym_exp(l);
+  const Sym2 s = stored_[v[0]] * w[0] + stored_[v[1]] * w[1] + stored_[v[2]] * w[2];
+  return from_interpolated(mode_, s);
 }
 
 std::string BackgroundField::describe() const {
   return "background: " + std::to_string(mesh_.num_vertices()) + " vertices, " +
-         std::to_string(mesh_.num_triangles()) + " triangles";
+         std::to_string(mesh_.num_triangles()) + " triangles, " + to_string(mode_) +
+         " interpolation";
 }
 
 }  // namespace amesh

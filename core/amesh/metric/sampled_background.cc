@@ -19,7 +19,9 @@ Expected<std::shared_ptr<const BackgroundField>> make_sampled_background(
   std::vector<Metric2> metrics;
   metrics.reserve(mesh.xy.size());
   for (Vec2 p : mesh.xy) metrics.push_back(field->at(p));
-  return BackgroundField::create(std::move(mesh), std::move(metrics));
+  // cases.py defines the "bg" source with the paper's log-Euclidean interpolation.
+  return BackgroundField::create(std::move(mesh), std::move(metrics),
+                                 MetricInterpolation::kLogEuclidean);
 }
 
 }  // namespace amesh

@@ -4,6 +4,7 @@ target_sources(amesh_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/metric_field.cc
   ${CMAKE_CURRENT_LIST_DIR}/analytic_field.cc
   ${CMAKE_CURRENT_LIST_DIR}/sampled_background.cc
+  ${CMAKE_CURRENT_LIST_DIR}/interpolation.cc
   ${CMAKE_CURRENT_LIST_DIR}/background_field.cc
   ${CMAKE_CURRENT_LIST_DIR}/hessian.cc
   ${CMAKE_CURRENT_LIST_DIR}/gradation.cc

@@ -1,6 +1,7 @@
 amesh_test(metric2_test metric2_test.cc LIBS amesh::core)
 amesh_test(metric_field_test metric_field_test.cc LIBS amesh::core)
 amesh_test(analytic_field_test analytic_field_test.cc LIBS amesh::core)
+amesh_test(interpolation_test interpolation_test.cc LIBS amesh::core)
 amesh_test(background_field_test background_field_test.cc LIBS amesh::core)
 amesh_test(hessian_test hessian_test.cc LIBS amesh::core)
 amesh_test(gradation_test gradation_test.cc LIBS amesh::core)

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "amesh/generate/adapt.h"
 #include "amesh/metric/analytic_field.h"
 #include "test_meshes.h"
 
@@ -121,7 +122,8 @@ TEST(BackgroundField, ExactAtVerticesAndGeometricMeanInside) {
   m.tri = {{0, 1, 2}};
   const double h[3] = {0.1, 0.01, 0.4};
   auto bg = BackgroundField::create(
-      m, {Metric2::isotropic(h[0]), Metric2::isotropic(h[1]), Metric2::isotropic(h[2])});
+      m, {Metric2::isotropic(h[0]), Metric2::isotropic(h[1]), Metric2::isotropic(h[2])},
+      MetricInterpolation::kLogEuclidean);
   ASSERT_TRUE(bg) << bg.status().to_string();
   for (int v = 0; v < 3; ++v) {
     EXPECT_NEAR((*bg)->at(m.xy[v]).h_min(), h[v], 1e-12 * h[v]);
@@ -133,8 +135,8 @@ TEST(BackgroundField, ExactAtVerticesAndGeometricMeanInside) {
   EXPECT_NEAR(q.h_min(), expected, 1e-12 * expected);
   EXPECT_NEAR(q.anisotropy(), 1.0, 1e-12);
   EXPECT_EQ(hint.triangle, 0);
-  EXPECT_EQ((*bg)->logs().size(), 3u);
-  EXPECT_NEAR((*bg)->logs()[1].a, -2.0 * std::log(0.01), 1e-12);
+  EXPECT_EQ((*bg)->interpolated().size(), 3u);
+  EXPECT_NEAR((*bg)->interpolated()[1].a, -2.0 * std::log(0.01), 1e-12);
 }
 
 TEST(BackgroundField, RotatedMetricsInterpolateLogEuclidean) {
@@ -144,12 +146,66 @@ TEST(BackgroundField, RotatedMetricsInterpolateLogEuclidean) {
   m.tri = {{0, 1, 2}};
   const double h = 0.1;
   auto bg = BackgroundField::create(
-      m, {Metric2::from_sizes(h, h / 10, 0.0), Metric2::from_sizes(h, h / 10, 1.5707963267948966),
-          Metric2::isotropic(h)});
+      m,
+      {Metric2::from_sizes(h, h / 10, 0.0), Metric2::from_sizes(h, h / 10, 1.5707963267948966),
+       Metric2::isotropic(h)},
+      MetricInterpolation::kLogEuclidean);
   ASSERT_TRUE(bg);
   const Metric2 q = (*bg)->at({0.5, 0.0});
   EXPECT_NEAR(q.anisotropy(), 1.0, 1e-9);
   EXPECT_NEAR(q.h_min(), h / std::sqrt(10.0), 1e-12);
+}
+
+TEST(BackgroundField, LinearSizeIsTheDefault) {
+  Mesh m;
+  m.xy = {{0, 0}, {1, 0}, {0, 1}};
+  m.tri = {{0, 1, 2}};
+  auto bg = BackgroundField::create(
+      m, {Metric2::isotropic(1e-4), Metric2::isotropic(0.1), Metric2::isotropic(0.1)});
+  ASSERT_TRUE(bg);
+  EXPECT_EQ((*bg)->interpolation(), MetricInterpolation::kLinearSize);
+  EXPECT_NEAR((*bg)->at({0.5, 0.0}).h_min(), 0.5 * (1e-4 + 0.1), 1e-12);
+  EXPECT_NE((*bg)->describe().find("linear-size"), std::string::npos) << (*bg)->describe();
+}
+
+// The corner singularity's sizes h = c r^(2/3) about (0, 0), clipped to [1e-5, 0.1]: the vertex
+// at the corner itself carries hmin, its neighbours sizes ~400 times larger.
+class CornerSizes final : public MetricField {
+ public:
+  Metric2 at(Vec2 p, LocateHint&) const override {
+    const double r = std::hypot(p.x, p.y);
+    return Metric2::isotropic(std::clamp(0.05 * std::pow(r, 2.0 / 3.0), 1e-5, 0.1));
+  }
+  using MetricField::at;
+  std::string describe() const override { return "corner sizes"; }
+};
+
+TEST(BackgroundField, ASingularSampleRefinesOnlyItsNeighbourhood) {
+  // Sampled on an 80 x 80 grid, the vertex count follows the field's: under log-Euclidean
+  // interpolation the sizes grow geometrically from 1e-5 across every cell at the corner, which
+  // fills them with vertices (23x the field's count when this test was written).
+  const auto field = std::make_shared<CornerSizes>();
+  const Mesh grid = unit_square_grid(80);
+  std::vector<Metric2> samples;
+  for (Vec2 p : grid.xy) samples.push_back(field->at(p));
+  const AdaptOptions opt;
+  auto exact = adapt({Domain::unit_square(), field}, opt);
+  ASSERT_TRUE(exact) << exact.status().to_string();
+  const double n_exact = static_cast<double>(exact->mesh.xy.size());
+  auto count = [&](MetricInterpolation mode) {
+    auto bg = BackgroundField::create(grid, samples, mode);
+    EXPECT_TRUE(bg);
+    auto r = adapt({Domain::unit_square(), *bg}, opt);
+    EXPECT_TRUE(r) << r.status().to_string();
+    return r ? static_cast<double>(r->mesh.xy.size()) : 0.0;
+  };
+  const double n_linear = count(MetricInterpolation::kLinearSize);
+  const double n_log = count(MetricInterpolation::kLogEuclidean);
+  ::testing::Test::RecordProperty("vertices_exact", std::to_string(n_exact));
+  ::testing::Test::RecordProperty("vertices_linear_size", std::to_string(n_linear));
+  ::testing::Test::RecordProperty("vertices_log_euclidean", std::to_string(n_log));
+  EXPECT_NEAR(n_linear / n_exact, 1.0, 0.15) << n_linear << " vs " << n_exact;
+  EXPECT_GT(n_log / n_exact, 5.0) << n_log << " vs " << n_exact;
 }
 
 TEST(BackgroundField, OutsidePointsGetTheNearestBoundaryMetric) {
