@@ -31,6 +31,7 @@
 #include "amesh/client/connection.h"
 #include "amesh/io/io.h"
 #include "amesh/metric/analytic_field.h"
+#include "amesh/metric/interpolation.h"
 #include "amesh/quality/picture.h"
 #include "amesh/quality/quality_report.h"
 #include "amesh/server/local.h"
@@ -60,6 +61,8 @@ struct AdaptCliOptions {
   bool no_align = false, smooth = false, quads = false, no_bend_limit = false;
   double gradation = 0.0, hmin = 0.0, hmax = 0.0, corner_angle = 0.0;
   std::uint64_t max_vertices = 0;
+  std::string interpolation;               // "" = the server's default
+  std::optional<double> sample_gradation;  // unset = the server's default
   // Outputs.
   std::string out, stats, picture, request_id;
   bool json = false, quiet = false;
@@ -158,6 +161,15 @@ Expected<Built> build_job(const AdaptCliOptions& o) {
     f->set_hmin(o.field_hmin);
     f->set_hmax(o.field_hmax);
   }
+  if (!o.interpolation.empty()) {
+    AMESH_ASSIGN_OR_RETURN(const MetricInterpolation mode,
+                           parse_metric_interpolation(o.interpolation));
+    metric->set_interpolation(
+        mode == MetricInterpolation::kLogEuclidean   ? v1::METRIC_INTERPOLATION_LOG_EUCLIDEAN
+        : mode == MetricInterpolation::kLinearMetric ? v1::METRIC_INTERPOLATION_LINEAR_METRIC
+                                                     : v1::METRIC_INTERPOLATION_LINEAR_SIZE);
+  }
+  if (o.sample_gradation) metric->set_sample_gradation(*o.sample_gradation);
   if (o.transfer_all)
     for (const client::Field& f : job.fields) job.header.add_transfer_fields(f.name);
   for (const std::string& t : o.transfer) job.header.add_transfer_fields(t);
@@ -406,6 +418,14 @@ void register_adapt(CLI::App& app, Context& ctx) {
   auto* fs = sub->add_option("--field", o->field_sol,
                              "scalar fields per vertex of --mesh (.sol): the metric source when "
                              "no --case/--metric, and the fields to --transfer");
+  sub->add_option("--interpolation", o->interpolation,
+                  "how a per-vertex metric (--metric or --field) is interpolated between the "
+                  "vertices of --mesh: linear-size (default), log-euclidean, linear-metric")
+      ->check(CLI::IsMember({"linear-size", "log-euclidean", "linear-metric"}));
+  sub->add_option("--sample-gradation", o->sample_gradation,
+                  "gradation of a per-vertex metric (--metric or --field) on --mesh before it is "
+                  "interpolated: widens features thinner than --mesh resolves (> 1; 0 = off; "
+                  "default 2)");
   sub->add_option("--field-name", o->field_name,
                   "field of --field to derive the metric from "
                   "(default: the first)");

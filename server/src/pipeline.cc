@@ -22,6 +22,20 @@
 namespace amesh::server {
 namespace {
 
+// MetricSource.sample_gradation when unset (the proto's comment says why).
+constexpr double kDefaultSampleGradation = 2.0;
+
+MetricInterpolation interpolation_of(v1::MetricInterpolation m) {
+  switch (m) {
+    case v1::METRIC_INTERPOLATION_LOG_EUCLIDEAN:
+      return MetricInterpolation::kLogEuclidean;
+    case v1::METRIC_INTERPOLATION_LINEAR_METRIC:
+      return MetricInterpolation::kLinearMetric;
+    default:
+      return MetricInterpolation::kLinearSize;
+  }
+}
+
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) {
@@ -236,7 +250,21 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
     } else {
       AMESH_GRPC_RETURN_IF_ERROR(metric_from_fields(mesh, up, &metrics));
     }
-    auto bg = BackgroundField::create(triangles_only(mesh), std::move(metrics));
+    const double ratio =
+        ms.has_sample_gradation() ? ms.sample_gradation() : kDefaultSampleGradation;
+    if (ratio > 1.0) {
+      // Bad tensors are named as the background's own check names them, before grading.
+      for (std::size_t v = 0; v < metrics.size(); ++v) {
+        if (!metrics[v].is_spd())
+          return to_grpc(
+              metrics[v].validate("background field: metric at vertex " + std::to_string(v)),
+              "metric");
+      }
+      AMESH_GRPC_RETURN_IF_ERROR(
+          to_grpc(apply_gradation(mesh, metrics, ratio), "header.metric.sample_gradation"));
+    }
+    auto bg = BackgroundField::create(triangles_only(mesh), std::move(metrics),
+                                      interpolation_of(ms.interpolation()));
     if (!bg) return to_grpc(bg.status(), field_of_background_error(bg.status()));
     background = *bg;
     input.metric = background;

@@ -156,6 +156,14 @@ grpc::Status UploadAssembler::add_header(const v1::AdaptHeader& h) {
 
   // Metric source.
   const v1::MetricSource& ms = h.metric();
+  if (!v1::MetricInterpolation_IsValid(ms.interpolation()))
+    return bad_request(
+        "header.metric.interpolation",
+        fmt::format("unknown metric interpolation {}", static_cast<int>(ms.interpolation())));
+  if (ms.has_sample_gradation() && (!finite_nonneg(ms.sample_gradation()) ||
+                                    (ms.sample_gradation() > 0 && ms.sample_gradation() <= 1)))
+    return bad_request("header.metric.sample_gradation",
+                       fmt::format("{} (must be 0 = off, or a ratio > 1)", ms.sample_gradation()));
   switch (ms.source_case()) {
     case v1::MetricSource::kAnalytic:
       if (ms.analytic().name().empty())

@@ -35,7 +35,6 @@
 #include <filesystem>
 #include <functional>
 #include <iterator>
-#include <iterator>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -48,6 +47,7 @@
 #include "amesh/io/io.h"
 #include "amesh/metric/analytic_field.h"
 #include "amesh/metric/background_field.h"
+#include "amesh/metric/gradation.h"
 #include "amesh/metric/metric_field.h"
 #include "gen_test_util.h"
 
@@ -321,8 +321,9 @@ Case make_case(int seed, int kind_override, bool more) {
   return c;
 }
 
-// The field sampled on an n x n grid mesh of the domain's box (log-Euclidean interpolation).
-std::shared_ptr<const MetricField> on_background(const Case& c, int n) {
+// The field sampled on an n x n grid mesh of the domain's box.
+std::shared_ptr<const MetricField> on_background(const Case& c, int n, MetricInterpolation mode,
+                                                 double sample_gradation) {
   Vec2 lo, hi;
   c.domain.bounds(lo, hi);
   Mesh g = unit_square_grid(n);
@@ -331,7 +332,8 @@ std::shared_ptr<const MetricField> on_background(const Case& c, int n) {
   ms.reserve(g.xy.size());
   LocateHint h;
   for (const Vec2& p : g.xy) ms.push_back(c.field->at(p, h));
-  auto bg = BackgroundField::create(std::move(g), std::move(ms));
+  if (sample_gradation > 1 && !apply_gradation(g, ms, sample_gradation).ok()) return nullptr;
+  auto bg = BackgroundField::create(std::move(g), std::move(ms), mode);
   if (!bg) return nullptr;
   return *bg;
 }
@@ -355,6 +357,8 @@ int strictly_convex_violations(const Mesh& m) {
 int main(int argc, char** argv) {
   CLI::App app{"amesh stress sweep: random domains and metrics through adapt()"};
   int seeds = 200, first = 0, background = 0;
+  std::string interpolation = "log-euclidean";
+  double sample_gradation = 0;
   std::string kind = "all", out, shapes = "classic";
   bool quads = false, warnings = false, strict = false, out_all = false, bend_limit = true;
   double gradation = 0, max_mean_gt160 = -1;
@@ -370,6 +374,13 @@ int main(int argc, char** argv) {
   app.add_option("--background", background,
                  "sample each metric on an n x n background mesh (0: analytic)")
       ->check(CLI::Range(0, 2000));
+  app.add_option("--interpolation", interpolation,
+                 "interpolation of the --background samples (the paper's log-euclidean by "
+                 "default, so the sweep compares with its history; linear-size, linear-metric)")
+      ->check(CLI::IsMember({"linear-size", "log-euclidean", "linear-metric"}));
+  app.add_option("--sample-gradation", sample_gradation,
+                 "grade the --background samples on their grid first, as the server does "
+                 "(MetricSource.sample_gradation; 0: off, the default here)");
   app.add_flag("--quads", quads, "quad-dominant output");
   app.add_option("--bend-limit", bend_limit,
                  "AdaptOptions::bend_limit (1: on, the default; 0: off)");
@@ -381,6 +392,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-mean-gt160", max_mean_gt160,
                  "exit status 1 when the mean % of angles above 160 degrees is above this");
   CLI11_PARSE(app, argc, argv);
+  const MetricInterpolation mode = *parse_metric_interpolation(interpolation);
   int kind_override = -1;
   if (kind != "all") {
     for (int k = 0; k < static_cast<int>(std::size(kKinds)); ++k)
@@ -397,7 +409,7 @@ int main(int argc, char** argv) {
   for (int seed = first; seed < first + seeds; ++seed) {
     Case c = make_case(seed, kind_override, shapes == "more");
     std::shared_ptr<const MetricField> field =
-        background > 0 ? on_background(c, background) : c.field;
+        background > 0 ? on_background(c, background, mode, sample_gradation) : c.field;
     if (!field) {
       std::printf("seed %4d  background field refused\n", seed);
       ++failed;

@@ -590,6 +590,38 @@ TEST(ServiceReal, PerVertexMetricOnABackgroundMesh) {
   EXPECT_TRUE(r->report.validity().ok()) << r->report.validity().first_problem();
 }
 
+// A 20 x 20 grid of h = 0.1 whose centre vertex asks for 1e-4: a feature the grid does not
+// resolve. Graded on the grid (the default, ratio 2: sizes at most 1e-4 + 0.05 ln 2 one sample
+// away) it reaches the neighbouring samples and the mesh refines around it; ungraded, linear
+// sizes keep it to a spot about the vertex.
+client::Job fine_spot_job() {
+  client::Job job = testing::grid_job(20, 0.1);
+  const std::size_t centre = 10 * 21 + 10;
+  job.metric[3 * centre] = job.metric[3 * centre + 2] = 1e8;
+  return job;
+}
+
+TEST(ServiceReal, SampleGradationWidensAnUnresolvedFeature) {
+  TestServer ts(testing::service_options());
+  client::Job graded = fine_spot_job(), off = fine_spot_job(), log = fine_spot_job();
+  off.header.mutable_metric()->set_sample_gradation(0);
+  log.header.mutable_metric()->set_sample_gradation(0);
+  log.header.mutable_metric()->set_interpolation(v1::METRIC_INTERPOLATION_LOG_EUCLIDEAN);
+  auto rg = adapt_real(ts.client(), graded);
+  auto ro = adapt_real(ts.client(), off);
+  auto rl = adapt_real(ts.client(), log);
+  ASSERT_TRUE(rg && ro && rl);
+  const auto ng = rg->mesh.num_vertices(), no = ro->mesh.num_vertices(),
+             nl = rl->mesh.num_vertices();
+  RecordProperty("vertices_graded", std::to_string(ng));
+  RecordProperty("vertices_ungraded", std::to_string(no));
+  RecordProperty("vertices_log_euclidean", std::to_string(nl));
+  EXPECT_GT(ng, no + 50) << ng << " vs " << no;
+  EXPECT_GT(nl, no) << nl << " vs " << no;  // geometric sizes spread the spot too
+  for (const auto* r : {&rg, &ro, &rl})
+    EXPECT_TRUE((*r)->report.validity().ok()) << (*r)->report.validity().first_problem();
+}
+
 TEST(ServiceReal, MetricFromAField) {
   TestServer ts(testing::service_options());
   client::Job job = testing::grid_job(30, 0.1);

@@ -297,6 +297,23 @@ TEST(Upload, BadOptions) {
   expect_bad(assemble(job), "header.request_id");
 }
 
+TEST(Upload, BadMetricInterpolationAndSampleGradation) {
+  client::Job job = testing::grid_job(2, 0.5);
+  job.header.mutable_metric()->set_interpolation(static_cast<v1::MetricInterpolation>(9));
+  expect_bad(assemble(job), "header.metric.interpolation", "unknown");
+  for (double bad : {0.5, 1.0, -2.0, std::numeric_limits<double>::quiet_NaN()}) {
+    job = testing::grid_job(2, 0.5);
+    job.header.mutable_metric()->set_sample_gradation(bad);
+    expect_bad(assemble(job), "header.metric.sample_gradation", "ratio > 1");
+  }
+  for (double good : {0.0, 1.5}) {
+    job = testing::grid_job(2, 0.5);
+    job.header.mutable_metric()->set_sample_gradation(good);
+    job.header.mutable_metric()->set_interpolation(v1::METRIC_INTERPOLATION_LOG_EUCLIDEAN);
+    EXPECT_TRUE(assemble(job).ok()) << good;
+  }
+}
+
 TEST(Upload, TooManyVerticesIsResourceExhausted) {
   Limits limits;
   limits.max_vertices = 3;
