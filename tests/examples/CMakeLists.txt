@@ -25,3 +25,15 @@ if(AMESH_EXAMPLES_PYTHON3 AND TARGET gRPC::grpc_python_plugin)
                    --plugin $<TARGET_FILE:gRPC::grpc_python_plugin> --proto-dir ${AMESH_PROTO_DIR})
   set_tests_properties(python_poisson_loop_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# FreeFEM as a client (client/examples/freefem/lshape_loop.edp: the L-shape loop through the amesh
+# CLI beside adaptmesh) with a spawned amesh-server; skipped (77) without FreeFem++ (freefem++).
+find_program(AMESH_FREEFEM NAMES FreeFem++-nw FreeFem++)
+if(AMESH_EXAMPLES_PYTHON3)
+  add_test(NAME freefem_loop_test
+           COMMAND ${AMESH_EXAMPLES_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/freefem_loop_test.py
+                   --server $<TARGET_FILE:amesh-server> --amesh $<TARGET_FILE:amesh>
+                   --script ${PROJECT_SOURCE_DIR}/client/examples/freefem/lshape_loop.edp
+                   "--freefem=$<$<BOOL:${AMESH_FREEFEM}>:${AMESH_FREEFEM}>")
+  set_tests_properties(freefem_loop_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
