@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include "amesh/metric/sym2_spectral.h"
 
@@ -98,47 +99,137 @@ std::vector<double> vertex_weights(const Mesh& mesh) {
   return w;
 }
 
-using Mat6 = Eigen::Matrix<double, 6, 6>;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-// Fit f(x) ~ c0 + c1 X + c2 Y + c3 X^2/2 + c4 XY + c5 Y^2/2, X = (x - x_v)/s, on `patch`.
-// Returns false when ill-conditioned; `h` gets the (minimum-norm when `force`) Hessian.
+// Fit f(x) ~ c0 + c1 X + c2 Y + c3 X^2/2 + c4 XY + c5 Y^2/2 (+ the four cubic monomials when
+// K = 10) on `patch`, in the patch's own frame: (X, Y) = the offsets from x_v along the
+// principal axes of the patch, each divided by the patch's extent along it. A layer's patch is
+// 100 times thinner across than along; scaled alike in both directions its Y^2 column fell
+// below the conditioning test and the fit lost the layer's own second derivative. Returns false
+// when ill-conditioned; `h` gets the (minimum-norm when `force`) Hessian at v.
+template <int K>
 bool fit_patch(const Mesh& mesh, std::span<const double> values, Index v,
                const std::vector<Index>& patch, bool force, Sym2& h) {
+  using Mat = Eigen::Matrix<double, K, K>;
+  using Vec = Eigen::Matrix<double, K, 1>;
   const Vec2 c = mesh.xy[v];
-  double s = 0.0;
-  for (Index w : patch) s = std::max(s, norm(mesh.xy[w] - c));
+  Sym2 moments;
+  for (Index w : patch) {
+    const Vec2 d = mesh.xy[w] - c;
+    moments += Sym2{d.x * d.x, d.x * d.y, d.y * d.y};
+  }
+  const SymEigen axes = sym_eigenvectors(moments);
+  double s1 = 0.0, s2 = 0.0;
+  for (Index w : patch) {
+    const Vec2 d = mesh.xy[w] - c;
+    s1 = std::max(s1, std::abs(dot(d, axes.v1)));
+    s2 = std::max(s2, std::abs(dot(d, axes.v2)));
+  }
+  // A patch on one line has no extent across it: scale that axis like the other.
+  const double s = std::max(s1, s2);
   if (!(s > 0.0)) {
     h = {};
     return force;
   }
-  Mat6 ata = Mat6::Zero();
-  Vec6 atb = Vec6::Zero();
+  s1 = std::max(s1, 1e-3 * s);
+  s2 = std::max(s2, 1e-3 * s);
   const double fv = values[v];
-  for (Index w : patch) {
-    const Vec2 d = (mesh.xy[w] - c) / s;
-    Vec6 row;
-    row << 1.0, d.x, d.y, 0.5 * d.x * d.x, d.x * d.y, 0.5 * d.y * d.y;
-    ata.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    atb += row * (values[w] - fv);
+  const auto row_of = [&](Index w) {
+    const Vec2 o = mesh.xy[w] - c;
+    const Vec2 d{dot(o, axes.v1) / s1, dot(o, axes.v2) / s2};
+    Vec row;
+    row(0) = 1.0;
+    row(1) = d.x;
+    row(2) = d.y;
+    row(3) = 0.5 * d.x * d.x;
+    row(4) = d.x * d.y;
+    row(5) = 0.5 * d.y * d.y;
+    if constexpr (K == 10) {
+      row(6) = d.x * d.x * d.x;
+      row(7) = d.x * d.x * d.y;
+      row(8) = d.x * d.y * d.y;
+      row(9) = d.y * d.y * d.y;
+    }
+    return row;
+  };
+  Vec coef;
+  bool ok = false;
+  if constexpr (K == 10) {
+    // The cubic (boundary vertices only) by SVD of the design matrix itself: the normal
+    // equations square its condition number, and lost quadratics' exactness to ~3e-9.
+    Eigen::Matrix<double, Eigen::Dynamic, K> a(static_cast<Eigen::Index>(patch.size()), K);
+    Eigen::VectorXd rhs(static_cast<Eigen::Index>(patch.size()));
+    for (std::size_t i = 0; i < patch.size(); ++i) {
+      a.row(static_cast<Eigen::Index>(i)) = row_of(patch[i]).transpose();
+      rhs(static_cast<Eigen::Index>(i)) = values[patch[i]] - fv;
+    }
+    Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, K>> svd(
+        a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const auto& sv = svd.singularValues();  // descending
+    if (!(sv(0) > 0.0)) {
+      h = {};
+      return force;
+    }
+    const double floor = std::sqrt(kMinEigenRatio);
+    ok = sv(K - 1) > floor * sv(0);
+    if (!ok && !force) return false;
+    svd.setThreshold(floor);
+    coef = svd.solve(rhs);
+  } else {
+    Mat ata = Mat::Zero();
+    Vec atb = Vec::Zero();
+    for (Index w : patch) {
+      const Vec row = row_of(w);
+      ata.template selfadjointView<Eigen::Lower>().rankUpdate(row);
+      atb += row * (values[w] - fv);
+    }
+    ata = ata.template selfadjointView<Eigen::Lower>();
+    const Eigen::SelfAdjointEigenSolver<Mat> es(ata);
+    const Vec& ev = es.eigenvalues();  // ascending
+    const double emax = ev(K - 1);
+    if (!(emax > 0.0)) {
+      h = {};
+      return force;
+    }
+    ok = ev(0) > kMinEigenRatio * emax;
+    if (!ok && !force) return false;
+    // c = V diag(1/ev) V^T atb, dropping the (near) null space.
+    Vec proj = es.eigenvectors().transpose() * atb;
+    for (int i = 0; i < K; ++i) proj(i) = ev(i) > kMinEigenRatio * emax ? proj(i) / ev(i) : 0.0;
+    coef = es.eigenvectors() * proj;
   }
-  ata = ata.selfadjointView<Eigen::Lower>();
-  const Eigen::SelfAdjointEigenSolver<Mat6> es(ata);
-  const Vec6& ev = es.eigenvalues();  // ascending
-  const double emax = ev(5);
-  if (!(emax > 0.0)) {
-    h = {};
-    return force;
-  }
-  const bool ok = ev(0) > kMinEigenRatio * emax;
-  if (!ok && !force) return false;
-  // c = V diag(1/ev) V^T atb, dropping the (near) null space.
-  Vec6 proj = es.eigenvectors().transpose() * atb;
-  for (int i = 0; i < 6; ++i) proj(i) = ev(i) > kMinEigenRatio * emax ? proj(i) / ev(i) : 0.0;
-  const Vec6 coef = es.eigenvectors() * proj;
-  const double inv_s2 = 1.0 / (s * s);
-  h = {coef(3) * inv_s2, coef(4) * inv_s2, coef(5) * inv_s2};
+  // Back to x, y: H = R D H_X D R^T, D = diag(1 / s1, 1 / s2), R = (v1 v2).
+  const double q11 = coef(3) / (s1 * s1), q12 = coef(4) / (s1 * s2), q22 = coef(5) / (s2 * s2);
+  const Vec2 a = axes.v1, b = axes.v2;
+  h = {q11 * a.x * a.x + 2 * q12 * a.x * b.x + q22 * b.x * b.x,
+       q11 * a.x * a.y + q12 * (a.x * b.y + a.y * b.x) + q22 * b.x * b.y,
+       q11 * a.y * a.y + 2 * q12 * a.y * b.y + q22 * b.y * b.y};
   return ok;
+}
+
+// Vertices on an edge that only one element has (the mesh's boundary, whatever its Edges
+// say): around each vertex, an edge to a neighbour that only one of its elements holds.
+std::vector<char> boundary_vertices(const Mesh& mesh, const VertexElements& ve) {
+  std::vector<char> on(mesh.xy.size(), 0);
+  std::vector<Index> mates;
+  std::array<Index, 4> ev;
+  for (Index v = 0; v < mesh.num_vertices(); ++v) {
+    mates.clear();
+    for (Index k = ve.offsets[v]; k < ve.offsets[v + 1]; ++k) {
+      const int n = element_vertices(mesh, ve.elems[k], ev);
+      for (int i = 0; i < n; ++i) {
+        if (ev[i] != v) continue;
+        mates.push_back(ev[(i + 1) % n]);
+        mates.push_back(ev[(i + n - 1) % n]);
+      }
+    }
+    std::sort(mates.begin(), mates.end());
+    for (std::size_t i = 0; i < mates.size() && !on[v];) {
+      std::size_t j = i + 1;
+      while (j < mates.size() && mates[j] == mates[i]) ++j;
+      if (j == i + 1) on[v] = 1;
+      i = j;
+    }
+  }
+  return on;
 }
 
 Status check_options(const LpMetricOptions& opt) {
@@ -176,6 +267,7 @@ Expected<std::vector<Sym2>> recover_hessian(const Mesh& mesh, std::span<const do
   }
   AMESH_RETURN_IF_ERROR(check_mesh(mesh, "recover_hessian"));
   const VertexElements ve = vertex_elements(mesh);
+  const std::vector<char> boundary = boundary_vertices(mesh, ve);
   std::vector<Sym2> hess(mesh.xy.size());
   std::vector<Index> mark(mesh.xy.size(), kNone);
   std::vector<Index> patch;
@@ -186,7 +278,11 @@ Expected<std::vector<Sym2>> recover_hessian(const Mesh& mesh, std::span<const do
     mark[v] = v;
     std::size_t frontier = 0;
     bool done = false;
-    for (int ring = 1; ring <= kMaxRings && !done; ++ring) {
+    // A quadratic fit on a one-sided patch takes the cubic terms it cannot see into the Hessian
+    // (its error grows with the patch's offset from v): boundary vertices fit a cubic.
+    const bool cubic = boundary[v];
+    const std::size_t need = cubic ? 10 : 6;
+    for (int ring = 1; ring <= kMaxRings + (cubic ? 1 : 0) && !done; ++ring) {
       const std::size_t end = patch.size();
       for (std::size_t i = frontier; i < end; ++i) {
         const Index u = patch[i];
@@ -202,12 +298,15 @@ Expected<std::vector<Sym2>> recover_hessian(const Mesh& mesh, std::span<const do
       }
       frontier = end;
       const bool grew = patch.size() > end;
-      if (grew && patch.size() >= 6) {
-        done = fit_patch(mesh, values, v, patch, false, hess[v]);
+      if (grew && patch.size() >= need && (!cubic || ring >= 2)) {
+        done = cubic ? fit_patch<10>(mesh, values, v, patch, false, hess[v])
+                     : fit_patch<6>(mesh, values, v, patch, false, hess[v]);
       }
       if (!grew) break;
     }
-    if (!done) fit_patch(mesh, values, v, patch, true, hess[v]);
+    if (!done &&
+        !(cubic && patch.size() >= 10 && fit_patch<10>(mesh, values, v, patch, false, hess[v])))
+      fit_patch<6>(mesh, values, v, patch, true, hess[v]);
   }
   return hess;
 }

@@ -27,12 +27,15 @@
 
 namespace amesh {
 
-// Least-squares quadratic fit of `values` (one per vertex) on each vertex patch: the 1-ring
-// (the vertices of the elements around it, the vertex included), grown ring by ring (up to 4
-// rings) while the patch has fewer than 6 points or the fit is ill-conditioned (boundary and
-// corner vertices, degenerate patches). Exact (to rounding) for quadratic fields on any mesh where
-// the patches are unisolvent. An isolated vertex, or a patch still singular after 4 rings, gets
-// the minimum-norm fit (zero when nothing can be said).
+// Least-squares fit of `values` (one per vertex) on each vertex patch, in the patch's own
+// principal frame (each axis scaled by the patch's extent along it, so that a thin layer's
+// patch is as well conditioned as a round one): a quadratic on the 1-ring (the vertices of the
+// elements around it, the vertex included) at interior vertices, a cubic on at least 2 rings at
+// boundary vertices (on an edge of one element only: a one-sided quadratic fit takes the cubic
+// terms into the Hessian). Rings are added (up to 4, 5 for the cubic) while the patch has too
+// few points or the fit is ill-conditioned. Exact (to rounding) for quadratic fields on any mesh
+// where the patches are unisolvent. An isolated vertex, or a patch still singular after the
+// last ring, gets the minimum-norm quadratic fit (zero when nothing can be said).
 // INVALID_ARGUMENT: values.size() != number of vertices, a non-finite value or coordinate
 // (naming the vertex), an element vertex index out of range (naming the element).
 // Does not need the mesh adjacency.

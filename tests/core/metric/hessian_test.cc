@@ -71,6 +71,67 @@ TEST(RecoverHessian, LinearFieldHasZeroHessian) {
   }
 }
 
+// A wall layer as an aligned mesh makes it: straight rows whose spacing grows from 1e-4 at the
+// wall y = 0 by 1.2 per row, columns 0.05 apart, each cell split in two.
+Mesh layer_mesh() {
+  std::vector<double> ys{0.0};
+  for (double dy = 1e-4; ys.back() < 0.05; dy *= 1.2) ys.push_back(ys.back() + dy);
+  const int nx = 21, ny = static_cast<int>(ys.size());
+  Mesh m;
+  for (double y : ys)
+    for (int i = 0; i < nx; ++i) m.xy.push_back({0.05 * i, y});
+  for (int j = 0; j + 1 < ny; ++j) {
+    for (int i = 0; i + 1 < nx; ++i) {
+      const Index a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
+      m.tri.push_back({a, b, c});
+      m.tri.push_back({a, c, d});
+    }
+  }
+  return m;
+}
+
+TEST(RecoverHessian, ThinLayerRowsKeepTheLayersSecondDerivative) {
+  // u = exp(-y / 0.01): f_yy = 1e4 at the wall. Patches 500 times thinner across than along
+  // were scaled alike in both directions and their Y^2 column failed the conditioning test:
+  // the fit dropped it and gave f_yy = 0 in the rows next to the wall.
+  const Mesh m = layer_mesh();
+  auto h = recover_hessian(m, sample(m, [](Vec2 p) { return std::exp(-p.y / 0.01); }));
+  ASSERT_TRUE(h);
+  for (std::size_t v = 0; v < m.xy.size(); ++v) {
+    const double y = m.xy[v].y, exact = 1e4 * std::exp(-y / 0.01);
+    if (y > 0.01) continue;  // beyond, rows grow to a fifth of the layer: truncation error
+    EXPECT_NEAR((*h)[v].c / exact, 1.0, 0.02) << "y = " << y << " x = " << m.xy[v].x;
+    EXPECT_LT(std::abs((*h)[v].a), 1e-3 * exact) << "y = " << y;
+  }
+}
+
+TEST(RecoverHessian, BoundaryVerticesAreAsFaithfulAsInteriorOnes) {
+  // sin(2x) cos(3y) on a perturbed 40 x 40 grid: a quadratic fit on a one-sided patch takes the
+  // cubic terms into the Hessian (the boundary's rms error was 2.9 times the interior's here,
+  // 260 times on a regular grid); the boundary's cubic fit gives 1.3 times.
+  const Mesh m = perturbed_grid(40, 0.2);
+  const auto u = [](Vec2 p) { return std::sin(2 * p.x) * std::cos(3 * p.y); };
+  auto h = recover_hessian(m, sample(m, u));
+  ASSERT_TRUE(h);
+  double se[2] = {0, 0};
+  int n[2] = {0, 0};
+  for (std::size_t v = 0; v < m.xy.size(); ++v) {
+    const Vec2 p = m.xy[v];
+    const Sym2 e{-4 * std::sin(2 * p.x) * std::cos(3 * p.y),
+                 -6 * std::cos(2 * p.x) * std::sin(3 * p.y),
+                 -9 * std::sin(2 * p.x) * std::cos(3 * p.y)};
+    const Sym2 r = (*h)[v];
+    const double err = std::abs(e.a - r.a) + 2 * std::abs(e.b - r.b) + std::abs(e.c - r.c);
+    const int k = (p.x == 0 || p.x == 1 || p.y == 0 || p.y == 1) ? 1 : 0;
+    se[k] += err * err;
+    ++n[k];
+  }
+  const double interior = std::sqrt(se[0] / n[0]), boundary = std::sqrt(se[1] / n[1]);
+  RecordProperty("rms_interior", std::to_string(interior));
+  RecordProperty("rms_boundary", std::to_string(boundary));
+  EXPECT_LT(boundary, 2.0 * interior) << boundary << " vs " << interior;
+}
+
 TEST(RecoverHessian, TinyMeshDoesNotFail) {
   // Two triangles, four points: no quadratic is determined; the answer is finite.
   const Mesh m = unit_square_grid(1);
