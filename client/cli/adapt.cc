@@ -61,8 +61,9 @@ struct AdaptCliOptions {
   bool no_align = false, smooth = false, quads = false, no_bend_limit = false;
   double gradation = 0.0, hmin = 0.0, hmax = 0.0, corner_angle = 0.0;
   std::uint64_t max_vertices = 0;
-  std::string interpolation;               // "" = the server's default
-  std::optional<double> sample_gradation;  // unset = the server's default
+  std::string interpolation;                // "" = the server's default
+  std::optional<double> sample_gradation;   // unset = the server's default
+  std::optional<double> equilateral_below;  // unset = the generator's default
   // Outputs.
   std::string out, stats, picture, request_id;
   bool json = false, quiet = false;
@@ -180,6 +181,7 @@ Expected<Built> build_job(const AdaptCliOptions& o) {
   opt->set_aligned(!o.no_align);
   opt->set_smoothing(o.smooth);
   if (o.no_bend_limit) opt->set_bend_limit(false);
+  if (o.equilateral_below) opt->set_equilateral_below(*o.equilateral_below);
   opt->set_quad_dominant(o.quads);
   opt->set_gradation(o.gradation);
   opt->set_hmin(o.hmin);
@@ -454,6 +456,9 @@ void register_adapt(CLI::App& app, Context& ctx) {
   sub->add_flag("--no-bend-limit", o->no_bend_limit,
                 "keep the metric's long size where its directions turn fast (curved layers)");
   sub->add_option("--gradation", o->gradation, "metric gradation (> 1; 0 = off)");
+  sub->add_option("--equilateral-below", o->equilateral_below,
+                  "advancing-point: equilateral triangles where the metric's anisotropy is below "
+                  "this (0 = off, right triangles everywhere)");
   sub->add_option("--hmin", o->hmin, "clip metric sizes from below");
   sub->add_option("--hmax", o->hmax, "clip metric sizes from above");
   sub->add_option("--max-vertices", o->max_vertices, "output vertex cap (0 = the server's)");

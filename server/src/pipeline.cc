@@ -209,6 +209,7 @@ AdaptOptions to_core_options(const v1::AdaptOptions& o, const Limits& limits) {
   if (o.corner_angle_deg() > 0) a.corner_angle_deg = o.corner_angle_deg();
   a.compute_report = !o.skip_report();
   a.bend_limit = o.has_bend_limit() ? o.bend_limit() : AdaptOptions{}.bend_limit;
+  if (o.has_equilateral_below()) a.equilateral_below = o.equilateral_below();
   return a;
 }
 

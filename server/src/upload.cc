@@ -237,6 +237,11 @@ grpc::Status UploadAssembler::add_header(const v1::AdaptHeader& h) {
       o.corner_angle_deg() >= 180)
     return bad_request("header.options.corner_angle_deg",
                        fmt::format("{} (must be in [0, 180))", o.corner_angle_deg()));
+  if (o.has_equilateral_below() &&
+      (!std::isfinite(o.equilateral_below()) || o.equilateral_below() < 0))
+    return bad_request(
+        "header.options.equilateral_below",
+        fmt::format("{} (must be 0 = off, or an anisotropy ratio)", o.equilateral_below()));
   if (h.request_id().size() > 128)
     return bad_request("header.request_id", "longer than 128 characters");
   for (char c : h.request_id())

@@ -292,6 +292,11 @@ TEST(Upload, BadOptions) {
   job = testing::square_job();
   job.header.mutable_options()->set_corner_angle_deg(200);
   expect_bad(assemble(job), "header.options.corner_angle_deg");
+  for (double bad : {-1.0, std::numeric_limits<double>::infinity()}) {
+    job = testing::square_job();
+    job.header.mutable_options()->set_equilateral_below(bad);
+    expect_bad(assemble(job), "header.options.equilateral_below");
+  }
   job = testing::square_job();
   job.header.set_request_id("has space");
   expect_bad(assemble(job), "header.request_id");

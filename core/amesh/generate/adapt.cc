@@ -68,6 +68,10 @@ Status validate_options(const AdaptOptions& o) {
   if (!(o.corner_angle_deg >= 0 && o.corner_angle_deg <= 180)) {
     return invalid_argument("corner_angle_deg must be within [0, 180]");
   }
+  if (!(o.equilateral_below >= 0) || !std::isfinite(o.equilateral_below)) {
+    return invalid_argument("equilateral_below must be 0 (off) or an anisotropy ratio, got " +
+                            std::to_string(o.equilateral_below));
+  }
   return {};
 }
 

@@ -57,6 +57,11 @@ struct AdaptOptions {
   // one or two evaluations of the field per anisotropic vertex; a Hessian's metric rarely needs
   // it.
   bool bend_limit = true;
+  // Advancing-point only: where the metric's anisotropy (h_max / h_min) is below this at both
+  // ends of a front edge, the edge places one point at metric height sqrt(3)/2 from its midpoint
+  // (equilateral triangles) instead of one from each end (right triangles). Where no direction
+  // is preferred the right triangle's hypotenuse only costs interpolation error. 0 = off.
+  double equilateral_below = 0.0;
   // Fill AdaptResult::report. The report measures every edge as evaluate.py does (8-point
   // Gauss); edges it finds longer than 2 (across a zone finer than the generator's own
   // measures sample) are split then and the mesh reported again. Without the report that last

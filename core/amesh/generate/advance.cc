@@ -690,7 +690,10 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       if (!triangle_large(tri, t)) continue;
       const Vec2 pa = tri.xy[f.a], pb = tri.xy[f.b];
       const Vec2 n = normalized(perp(pb - pa));
-      if (ap) {
+      const bool equilateral = ap && opt.equilateral_below > 1.0 && !f.other &&
+                               tri.met[f.a].anisotropy() < opt.equilateral_below &&
+                               tri.met[f.b].anisotropy() < opt.equilateral_below;
+      if (ap && !equilateral) {
         requests.push_back({f.a, n, t, f.other});
         requests.push_back({f.b, n, t, f.other});
       } else {
@@ -763,6 +766,10 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
         while (j < cands.size() && cands[j].source == cands[i].source) ++j;
         const std::size_t first_out = merged.size();
         for (std::size_t k = i; k < j; ++k) {
+          if (cands[k].source == kNone) {  // an equilateral edge's point: nothing to merge with
+            merged.push_back(cands[k]);
+            continue;
+          }
           bool absorbed = false;
           const Metric2& ms = tri.met[cands[k].source];
           for (std::size_t m = first_out; m < merged.size(); ++m) {

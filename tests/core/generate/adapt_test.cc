@@ -256,6 +256,35 @@ TEST(Adapt, SquareUniform) {
   EXPECT_LT(f.nv, 520);
 }
 
+TEST(Adapt, EquilateralBelowMakesIsotropicZonesEquilateral) {
+  // An isotropic ramp on the L-shape: advancing-point makes right triangles (mean edge ~1.1,
+  // the sqrt2 hypotenuses, many angles near 90 degrees); with equilateral_below every front edge
+  // there places one point from its midpoint: mean edge near 1, few right angles.
+  auto f = analytic("isotropic_ramp", {{"h0", 0.02}, {"growth", 5}});
+  AdaptOptions right, equilateral;
+  equilateral.equilateral_below = 1.5;
+  auto r = adapt({l_shape(), f}, right);
+  auto e = adapt({l_shape(), f}, equilateral);
+  ASSERT_TRUE(r && e);
+  EXPECT_TRUE(e->report.validity.ok) << e->report.validity.first_problem;
+  RecordProperty("right_mean_edge", std::to_string(r->report.edge_length.mean));
+  RecordProperty("equilateral_mean_edge", std::to_string(e->report.edge_length.mean));
+  RecordProperty("right_pct_70_100", std::to_string(r->report.angles.pct_70_100));
+  RecordProperty("equilateral_pct_70_100", std::to_string(e->report.angles.pct_70_100));
+  EXPECT_GT(r->report.edge_length.mean, 1.07);
+  EXPECT_LT(e->report.edge_length.mean, 1.04);
+  EXPECT_LT(e->report.angles.pct_70_100, 0.5 * r->report.angles.pct_70_100);
+  EXPECT_LT(e->report.edge_length.max, 2.0);
+  // An anisotropic metric is left to the right triangles: chi's layers look the same.
+  AdaptOptions chi_eq;
+  chi_eq.equilateral_below = 1.5;
+  auto chi = analytic("chi", {});
+  auto c0 = adapt({Domain::unit_square(), chi}, AdaptOptions{});
+  auto c1 = adapt({Domain::unit_square(), chi}, chi_eq);
+  ASSERT_TRUE(c0 && c1);
+  EXPECT_NEAR(c1->report.alignment.pct_within_10deg, c0->report.alignment.pct_within_10deg, 3.0);
+}
+
 TEST(Adapt, LShapeRamp) {
   // Observed: 851 vertices, median 1.000, max 1.51, 99.0% within [1/sqrt2, sqrt2].
   check_adapt("lshape_ramp", l_shape(), analytic("isotropic_ramp", {{"h0", 0.02}, {"growth", 5}}));
