@@ -21,6 +21,11 @@ constexpr double kEdgeClose = 0.45;   // ... and closer than this to a constrain
 constexpr double kIsoRatio = 1.2;     // below this anisotropy the front normal is kept
 constexpr double kQuickClose =
     0.0;  // > 0: a first guess this close to a vertex is not refined (off: see notes)
+// An equilateral edge of advancing-point longer than this is split at its midpoint instead of
+// advanced: a front that expands (sizes growing slower than its perimeter) stretches its edges,
+// and an apex over a long edge leaves that edge in the mesh (median edge 1.14 around a corner
+// singularity without the split, 1.01 with it).
+constexpr double kSplitFront = 1.5;
 constexpr double kSameNormal = 0.94;  // normals closer than ~20 degrees share one placement
 // Two points of one generation from neighbouring vertices of a row, too close to each other,
 // where the metric is anisotropic (at least this ratio at the first, as evaluate.py counts
@@ -699,9 +704,21 @@ Status advance_front(Tri& tri, Context& ctx, AdvanceStats& stats, const std::vec
       } else {
         const Vec2 mid = (pa + pb) * 0.5;
         const Metric2 mm = Metric2::exp((tri.lm[f.a] + tri.lm[f.b]) * 0.5);
+        if (equilateral && mm.length(pb - pa) > kSplitFront) {
+          cands.push_back({mid, kNone, t});
+          continue;
+        }
         LocateHint h = tri.hint[f.a];
         const Context::BendScope bend(ctx, std::max(tri.bend_at(f.a), tri.bend_at(f.b)));
-        Placement1 pl = place_point(ctx, mid, mm, h, n, std::sqrt(3.0) / 2.0, opt.aligned);
+        // An equilateral edge of advancing-point steps along the edge's normal in the metric
+        // (M^-1 n, M-orthogonal to the edge): an apex along an eigenvector off it makes one long
+        // and one short side.
+        const Vec2 dir =
+            equilateral
+                ? normalized(Vec2{mm.m22() * n.x - mm.m12() * n.y, mm.m11() * n.y - mm.m12() * n.x})
+                : n;
+        Placement1 pl =
+            place_point(ctx, mid, mm, h, dir, std::sqrt(3.0) / 2.0, opt.aligned && !equilateral);
         cands.push_back({pl.p, kNone, t});
       }
     }

@@ -275,6 +275,17 @@ TEST(Adapt, EquilateralBelowMakesIsotropicZonesEquilateral) {
   EXPECT_LT(e->report.edge_length.mean, 1.04);
   EXPECT_LT(e->report.angles.pct_70_100, 0.5 * r->report.angles.pct_70_100);
   EXPECT_LT(e->report.edge_length.max, 2.0);
+  // Sizes 0.05 r^(2/3) about the corner (0, 0), as at a corner singularity: the fronts expand
+  // (their perimeter grows faster than the sizes), and their edges stretch; split when longer
+  // than 1.5, they stay unit (median 1.14 without the split).
+  auto corner = std::make_shared<test::FnField>([](Vec2 p) {
+    return Metric2::isotropic(std::clamp(0.05 * std::pow(norm(p), 2.0 / 3.0), 1e-4, 0.1));
+  });
+  auto k = adapt({Domain::unit_square(), corner}, equilateral);
+  ASSERT_TRUE(k);
+  RecordProperty("corner_median_edge", std::to_string(k->report.edge_length.median));
+  EXPECT_LT(k->report.edge_length.median, 1.05);
+  EXPECT_LT(k->report.edge_length.mean, 1.08);
   // An anisotropic metric is left to the right triangles: chi's layers look the same.
   AdaptOptions chi_eq;
   chi_eq.equilateral_below = 1.5;
