@@ -359,6 +359,7 @@ int main(int argc, char** argv) {
   int seeds = 200, first = 0, background = 0;
   std::string interpolation = "log-euclidean";
   double sample_gradation = 0;
+  double equilateral_below = AdaptOptions{}.equilateral_below;
   std::string kind = "all", out, shapes = "classic";
   bool quads = false, warnings = false, strict = false, out_all = false, bend_limit = true;
   double gradation = 0, max_mean_gt160 = -1;
@@ -385,6 +386,8 @@ int main(int argc, char** argv) {
   app.add_option("--bend-limit", bend_limit,
                  "AdaptOptions::bend_limit (1: on, the default; 0: off)");
   app.add_option("--gradation", gradation, "AdaptOptions::gradation (0: off)");
+  app.add_option("--equilateral-below", equilateral_below,
+                 "AdaptOptions::equilateral_below (0: off)");
   app.add_option("--out", out, "write the flagged cases' meshes here");
   app.add_flag("--out-all", out_all, "with --out: write every case's mesh, not only the flagged");
   app.add_flag("--warnings", warnings, "print the generator's warnings for the flagged cases");
@@ -419,6 +422,7 @@ int main(int argc, char** argv) {
     opt.quad_dominant = quads;
     opt.bend_limit = bend_limit;
     opt.gradation = gradation;
+    opt.equilateral_below = equilateral_below;
     opt.max_vertices = 2'000'000;
     const auto t0 = std::chrono::steady_clock::now();
     auto r = adapt({c.domain, field}, opt);

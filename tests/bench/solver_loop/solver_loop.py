@@ -55,6 +55,10 @@ def parse_args(argv):
     p.add_argument("--timeout", type=float, default=900.0, help="seconds per call (900)")
     p.add_argument("--max-nv", type=int, default=1_000_000,
                    help="a larger output is not measured and ends its loop (1000000)")
+    p.add_argument("--sampled", type=int, default=0,
+                   help="also one call per tool from an N x N grid per patch (corner, source: "
+                        "the singular sample clipped at hmin), vertex counts against the metric "
+                        "loop's last (0 = skip; 160 gives ~77k vertices on the L-shape)")
     p.add_argument("--csv", default=None, help="write every row here")
     p.add_argument("--out-dir", default=None, help="keep the meshes (and tools' files) here")
     return p.parse_args(argv)
@@ -140,6 +144,35 @@ def summary(case, rows, calls):
               f"{fmt(rel, '6.3f')}   N vs peers' mean {fmt(nrel, '6.3f')}")
 
 
+def run_sampled(case, args, tool_list, root, metric, loop_rows):
+    """The metric sampled once on a fine uniform background (the singular point's own vertex
+    clipped at hmin, its neighbours hundreds of times coarser), one call per tool: does the
+    vertex count follow the field? Compared with each tool's metric loop at its last call (the
+    exact metric at the tool's own vertices), and with amesh's loop as the field's count."""
+    bg = case.domain.coarse_mesh(args.sampled)
+    print(f"\n-- {case.name}: the metric sampled on a {args.sampled} x {args.sampled} grid per "
+          f"patch ({len(bg['xy'])} vertices), one call each")
+    print(HEADER)
+    last = {r["tool"]: r for r in loop_rows if r.get("call") == args.calls and "nv" in r}
+    exact = last.get("amesh", {}).get("nv")
+    out = []
+    for tool in (t for t in tool_list if t.needs == "metric"):
+        keep = os.path.join(root, case.name, "sampled", tool.name)
+        for r in loops.run_loop(tool, case, [metric], bg, os.path.join(keep, "work"),
+                                args.out_dir and keep, args.max_nv, args.norm):
+            r.update(case=case.name, loop="sampled", tool=tool.name)
+            print_row(r)
+            out.append(r)
+    for r in out:
+        if "nv" not in r:
+            continue
+        own = last.get(r["tool"], {}).get("nv")
+        vs_own = f"{r['nv'] / own:6.3f}" if own else "     -"
+        vs_exact = f"{r['nv'] / exact:6.3f}" if exact else "     -"
+        print(f"  {r['tool']:<14} N sampled / its loop's {vs_own}   / amesh loop's {vs_exact}")
+    return out
+
+
 def run_case(case, args, tool_list, root):
     """The metric and field loops of one case, its summary, and (corner, source) the doubling
     loop; prints the rows and returns them."""
@@ -159,6 +192,8 @@ def run_case(case, args, tool_list, root):
             print_row(r)
             rows.append(r)
     summary(case, rows, args.calls)
+    if case.singular and args.sampled > 0:
+        rows += run_sampled(case, args, tool_list, root, metric, rows)
     levels = [float(x) for x in args.doubling.split(",") if x.strip()]
     if not (case.singular and levels):
         return rows
