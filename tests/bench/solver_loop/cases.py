@@ -1,4 +1,4 @@
-"""The five closed-form cases: u, its exact Hessian (no gradient needed) and the domain.
+"""The closed-form cases: u, its exact Hessian (no gradient needed) and the domain.
 
 Each case is a class a solver user meets. `hessian(x, y)` returns (hxx, hxy, hyy) as arrays.
 Run this file to check every Hessian against central differences of u.
@@ -178,7 +178,40 @@ class Front(Case):
         return _radial_hessian(dx, dy, self.k * s2, -2.0 * self.k ** 2 * th * s2)
 
 
-ALL = {c.name: c for c in (Corner, PointSource, Shock, WallLayer, Front)}
+class Chi(Case):
+    """The paper's chi on the unit square: u = tanh(-100 (y - 0.5 - 0.25 sin 2 pi x)) +
+    tanh(100 (y - x)), two thin layers (0.01 wide) that cross; here with the bench's own Lp
+    metric, sizes in [1e-4, 0.1]. Sampled on a 200 x 200 grid (--sampled 200) each layer lies
+    between two or three rows of samples."""
+
+    name, title = "chi", "two crossing layers tanh(-100 s1) + tanh(100 s2) (the paper's chi)"
+    hmin = 1e-4
+
+    def __init__(self):
+        self.domain = domains.square(0, 0, 1, 1)
+
+    @staticmethod
+    def _layer(k, s, sx, sy, sxx):
+        """tanh(k s) with s_xy = 0 = s_yy: its Hessian terms."""
+        t = np.tanh(k * s)
+        d1, d2 = k * (1 - t * t), -2 * k * k * t * (1 - t * t)
+        return d2 * sx * sx + d1 * sxx, d2 * sx * sy, d2 * sy * sy
+
+    def u(self, x, y):
+        return (np.tanh(-100 * (y - 0.5 - 0.25 * np.sin(2 * np.pi * x)))
+                + np.tanh(100 * (y - x)))
+
+    def hessian(self, x, y):
+        w = 2 * np.pi
+        s1 = y - 0.5 - 0.25 * np.sin(w * x)
+        a = self._layer(-100.0, s1, -0.25 * w * np.cos(w * x), 1.0 + 0 * x,
+                        0.25 * w * w * np.sin(w * x))
+        b = self._layer(100.0, y - x, -1.0 + 0 * x, 1.0 + 0 * x, 0 * x)
+        return a[0] + b[0], a[1] + b[1], a[2] + b[2]
+
+
+ALL = {c.name: c for c in (Corner, PointSource, Shock, WallLayer, Front, Chi)}
+DEFAULT = ("corner", "source", "shock", "wall", "front")
 
 
 def check_hessians(n=2000, h=1e-5, seed=1):

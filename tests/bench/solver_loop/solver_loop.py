@@ -32,7 +32,7 @@ COLUMNS = ["case", "loop", "tool", "call", "target", "nv", "l2", "linf", "l2n", 
 
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--cases", default=",".join(cases.ALL),
+    p.add_argument("--cases", default=",".join(cases.DEFAULT),
                    help="comma-separated, of: " + ", ".join(cases.ALL))
     p.add_argument("--tools", default="amesh,bamg,mmg2d",
                    help="families (amesh, bamg, mmg2d: each with its variants) or single rows: "
@@ -57,8 +57,8 @@ def parse_args(argv):
                    help="a larger output is not measured and ends its loop (1000000)")
     p.add_argument("--sampled", type=int, default=0,
                    help="also one call per tool from an N x N grid per patch (corner, source: "
-                        "the singular sample clipped at hmin), vertex counts against the metric "
-                        "loop's last (0 = skip; 160 gives ~77k vertices on the L-shape)")
+                        "the singular sample clipped at hmin), vertex counts and figures against "
+                        "the metric loop's last (0 = skip; 160: ~77k vertices on the L-shape)")
     p.add_argument("--csv", default=None, help="write every row here")
     p.add_argument("--out-dir", default=None, help="keep the meshes (and tools' files) here")
     return p.parse_args(argv)
@@ -192,7 +192,7 @@ def run_case(case, args, tool_list, root):
             print_row(r)
             rows.append(r)
     summary(case, rows, args.calls)
-    if case.singular and args.sampled > 0:
+    if args.sampled > 0:
         rows += run_sampled(case, args, tool_list, root, metric, rows)
     levels = [float(x) for x in args.doubling.split(",") if x.strip()]
     if not (case.singular and levels):
