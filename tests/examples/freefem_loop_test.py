@@ -171,6 +171,7 @@ def main():
 
     for line in summary:
         print(line)
+    shutil.rmtree(out, ignore_errors=True)  # kept when a check fails, to look at
     return 0
 
 
