@@ -1,7 +1,8 @@
 // File: amesh/metric/metric_field.h
 //
 // MetricField: anything that gives a metric tensor at a point of the plane — an analytic
-// formula, a background mesh with log-Euclidean interpolation, a metric derived from a solution.
+// formula, a background mesh (metric/interpolation.h says how it is interpolated), a metric
+// derived from a solution.
 // Implementations are immutable after construction and safe to call from several threads, each
 // with its own LocateHint (a background field remembers where the last query landed there).
 //
