@@ -5,6 +5,8 @@
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/impl/server_builder_option.h>
+#include <grpcpp/impl/server_builder_plugin.h>
 #include <grpcpp/resource_quota.h>
 #include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server_builder.h>
@@ -14,7 +16,20 @@
 namespace amesh::server {
 namespace {
 constexpr const char* kServiceName = "amesh.v1.MeshAdapter";
-}
+
+// The reflection library adds its plugin to every ServerBuilder as soon as it is linked (a
+// static initializer), whether InitProtoReflectionServerBuilderPlugin() is called or not: this
+// option takes it out again when reflection is off.
+class WithoutReflection final : public grpc::ServerBuilderOption {
+ public:
+  void UpdateArguments(grpc::ChannelArguments*) override {}
+  void UpdatePlugins(std::vector<std::unique_ptr<grpc::ServerBuilderPlugin>>* plugins) override {
+    std::erase_if(*plugins, [](const std::unique_ptr<grpc::ServerBuilderPlugin>& p) {
+      return p && p->name() == "proto_server_reflection";
+    });
+  }
+};
+}  // namespace
 
 Expected<std::unique_ptr<AmeshServer>> AmeshServer::start(ServerOptions o) {
   std::unique_ptr<AmeshServer> s(new AmeshServer());
@@ -45,6 +60,7 @@ Expected<std::unique_ptr<AmeshServer>> AmeshServer::start(ServerOptions o) {
   if (o.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
   grpc::ServerBuilder b;
+  if (!o.reflection) b.SetOption(std::make_unique<WithoutReflection>());
   b.AddListeningPort(o.listen, creds, &s->port_);
   b.RegisterService(s->service_.get());
   b.SetMaxReceiveMessageSize(static_cast<int>(o.service.limits.max_message_bytes));

@@ -26,6 +26,55 @@ def fail(msg):
     sys.exit(1)
 
 
+def start(binary, *flags):
+    """A spawned amesh-server on a free loopback port: (process, port, its log lines)."""
+    srv = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--log-format", "json"] +
+                           list(flags), stderr=subprocess.PIPE, text=True)
+    log, port = [], None
+    deadline = time.time() + 15
+    while time.time() < deadline and port is None:
+        line = srv.stderr.readline()
+        if not line:
+            break
+        log.append(line)
+        try:
+            ev = json.loads(line)
+        except ValueError:
+            continue
+        if ev.get("event") == "listening":
+            port = ev["port"]
+    if port is None:
+        srv.kill()
+        fail("the server did not start: " + "".join(log))
+    # Keep draining its stderr so that it never blocks on a full pipe.
+    threading.Thread(target=lambda: [log.append(x) for x in srv.stderr], daemon=True).start()
+    return srv, port, log
+
+
+def no_reflection(binary):
+    """--no-reflection: the reflection service answers UNIMPLEMENTED, health still serves."""
+    import grpc
+    srv, port, log = start(binary, "--no-reflection")
+    try:
+        channel = grpc.insecure_channel("127.0.0.1:%d" % port)
+        reflect = channel.stream_stream(
+            "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo")
+        try:
+            next(iter(reflect(iter([b"\x3a\x00"]), timeout=10)))
+            fail("--no-reflection: reflection still answers")
+        except grpc.RpcError as e:
+            if e.code() != grpc.StatusCode.UNIMPLEMENTED:
+                fail("--no-reflection: expected UNIMPLEMENTED, got %s" % e.code())
+        health = channel.unary_unary("/grpc.health.v1.Health/Check")
+        if health(b"", timeout=10) != b"\x08\x01":  # HealthCheckResponse{status: SERVING}
+            fail("--no-reflection: health does not answer SERVING")
+        channel.close()
+        print("--no-reflection: reflection UNIMPLEMENTED, health SERVING")
+    finally:
+        srv.send_signal(signal.SIGTERM)
+        srv.wait(20)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--server", required=True)
@@ -51,27 +100,7 @@ def main():
     from amesh.v1 import mesh_adapter_pb2_grpc as pb_grpc
     from google.rpc import error_details_pb2, status_pb2
 
-    srv = subprocess.Popen([a.server, "--listen", "127.0.0.1:0", "--log-format", "json"],
-                           stderr=subprocess.PIPE, text=True)
-    port = None
-    log = []
-    deadline = time.time() + 15
-    while time.time() < deadline and port is None:
-        line = srv.stderr.readline()
-        if not line:
-            break
-        log.append(line)
-        try:
-            ev = json.loads(line)
-        except ValueError:
-            continue
-        if ev.get("event") == "listening":
-            port = ev["port"]
-    if port is None:
-        srv.kill()
-        fail("the server did not start: " + "".join(log))
-    # Keep draining its stderr so that it never blocks on a full pipe.
-    threading.Thread(target=lambda: [log.append(l) for l in srv.stderr], daemon=True).start()
+    srv, port, log = start(a.server)
 
     try:
         channel = grpc.insecure_channel("127.0.0.1:%d" % port)
@@ -158,6 +187,7 @@ def main():
                 fail("reflection does not list %s: %r" % (name.decode(), answer))
         print("reflection lists amesh.v1.MeshAdapter and grpc.health.v1.Health")
         channel.close()
+        no_reflection(a.server)
     finally:
         srv.send_signal(signal.SIGTERM)
         try:
