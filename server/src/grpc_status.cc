@@ -7,6 +7,10 @@
 namespace amesh::server {
 namespace {
 
+// A status travels in trailing metadata (8 KiB by default, message and details together): an
+// echoed name of thousands of characters made the answer RESOURCE_EXHAUSTED instead of its code.
+constexpr std::size_t kMaxText = 1024;
+
 template <typename Detail>
 grpc::Status with_detail(grpc::StatusCode code, const std::string& message, const Detail& d) {
   google::rpc::Status rich;
@@ -18,20 +22,30 @@ grpc::Status with_detail(grpc::StatusCode code, const std::string& message, cons
 
 }  // namespace
 
+std::string clip_text(const std::string& text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  std::size_t cut = max_bytes;
+  // Not inside a UTF-8 sequence: back up over continuation bytes (10xxxxxx).
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "... (" + std::to_string(text.size() - cut) + " more bytes)";
+}
+
 grpc::Status bad_request(const std::string& field, const std::string& description) {
   google::rpc::BadRequest br;
   auto* v = br.add_field_violations();
-  v->set_field(field);
-  v->set_description(description);
-  return with_detail(grpc::StatusCode::INVALID_ARGUMENT, field + ": " + description, br);
+  const std::string f = clip_text(field, 256), d = clip_text(description, kMaxText);
+  v->set_field(f);
+  v->set_description(d);
+  return with_detail(grpc::StatusCode::INVALID_ARGUMENT, f + ": " + d, br);
 }
 
 grpc::Status quota_failure(const std::string& subject, const std::string& message) {
   google::rpc::QuotaFailure qf;
   auto* v = qf.add_violations();
-  v->set_subject(subject);
-  v->set_description(message);
-  return with_detail(grpc::StatusCode::RESOURCE_EXHAUSTED, message, qf);
+  const std::string m = clip_text(message, kMaxText);
+  v->set_subject(clip_text(subject, 256));
+  v->set_description(m);
+  return with_detail(grpc::StatusCode::RESOURCE_EXHAUSTED, m, qf);
 }
 
 grpc::StatusCode to_grpc_code(StatusCode code) {
@@ -65,7 +79,7 @@ grpc::Status to_grpc(const Status& status, const std::string& field) {
   const grpc::StatusCode code = to_grpc_code(status.code());
   if (code == grpc::StatusCode::INVALID_ARGUMENT) return bad_request(field, status.message());
   if (code == grpc::StatusCode::RESOURCE_EXHAUSTED) return quota_failure(field, status.message());
-  return grpc::Status(code, status.message());
+  return grpc::Status(code, clip_text(status.message(), kMaxText));
 }
 
 }  // namespace amesh::server

@@ -82,6 +82,20 @@ TEST(Service, UnknownAnalyticMetricIsInvalid) {
   EXPECT_THAT(r.error().message, HasSubstr("no_such_metric"));
 }
 
+TEST(Service, EchoedLongNamesAreCutAndKeepTheirCode) {
+  // 5000-character names were echoed whole: the status outgrew the trailing metadata and the
+  // client saw RESOURCE_EXHAUSTED.
+  TestServer ts(testing::service_options());
+  const std::string name(5000, 'x');
+  auto r = ts.client().adapt(testing::square_job(name, {}), {}, in(10s));
+  expect_invalid(r, "header.metric.analytic");
+  EXPECT_LT(r.error().message.size(), 1400u);
+  EXPECT_THAT(r.error().message, HasSubstr("more bytes)"));
+  auto p = ts.client().adapt(testing::square_job("uniform", {{name, 1.0}}), {}, in(10s));
+  expect_invalid(p, "header.metric.analytic");
+  EXPECT_LT(p.error().message.size(), 1400u);
+}
+
 TEST(Service, NoBoundaryAtAllIsInvalid) {
   TestServer ts(testing::service_options(testing::fake_grid_adapt(2)));
   client::Job job = testing::square_job();

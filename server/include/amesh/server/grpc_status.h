@@ -9,6 +9,7 @@
 //   AMESH_GRPC_RETURN_IF_ERROR(assembler.add(msg));
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include <grpcpp/support/status.h>
@@ -17,7 +18,11 @@
 
 namespace amesh::server {
 
-// INVALID_ARGUMENT "field: description" with BadRequest{field, description}.
+// `text` cut to at most max_bytes (at a UTF-8 boundary) and "... (N more bytes)" added.
+std::string clip_text(const std::string& text, std::size_t max_bytes);
+
+// INVALID_ARGUMENT "field: description" with BadRequest{field, description}. Each text is cut
+// (field to 256 bytes, the rest to 1 KiB) so that the status fits the trailing metadata.
 grpc::Status bad_request(const std::string& field, const std::string& description);
 // RESOURCE_EXHAUSTED "message" with QuotaFailure{subject, message}.
 grpc::Status quota_failure(const std::string& subject, const std::string& message);
