@@ -15,15 +15,15 @@ Exit code 77 (skip) when FreeFem++ is not installed (Debian: freefem++).
 """
 import argparse
 import csv
-import json
 import math
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
-import threading
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fixtures"))
+import spawn_server  # noqa: E402
 
 SKIP = 77
 ITERATIONS = 4
@@ -34,29 +34,6 @@ SQUARE_SIDES = {1: 1.0, 2: 1.0, 3: 1.0, 4: 1.0}
 def fail(msg):
     print("FAIL: " + msg, file=sys.stderr)
     sys.exit(1)
-
-
-def start_server(binary):
-    srv = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--log-format", "json"],
-                           stderr=subprocess.PIPE, text=True)
-    log, port = [], None
-    deadline = time.time() + 15
-    while time.time() < deadline and port is None:
-        line = srv.stderr.readline()
-        if not line:
-            break
-        log.append(line)
-        try:
-            ev = json.loads(line)
-        except ValueError:
-            continue
-        if ev.get("event") == "listening":
-            port = ev["port"]
-    if port is None:
-        srv.kill()
-        fail("the server did not start: " + "".join(log))
-    threading.Thread(target=lambda: [log.append(x) for x in srv.stderr], daemon=True).start()
-    return srv, port, log
 
 
 def run_script(a, workdir, server, amesh, iterations, adaptmesh=1, case="corner"):
@@ -132,7 +109,7 @@ def main():
         print("SKIP: FreeFem++ not found (install freefem++)")
         return SKIP
 
-    srv, port, log = start_server(a.server)
+    srv, port, log = spawn_server.start(a.server)
     out = tempfile.mkdtemp(prefix="amesh-freefem-")
     server = "127.0.0.1:%d" % port
     try:

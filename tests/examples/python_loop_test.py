@@ -10,13 +10,13 @@ Exit code 77 (skip) when python3-grpcio, python3-protobuf or python3-numpy is mi
 import argparse
 import csv
 import importlib.util
-import json
 import os
 import subprocess
 import sys
 import tempfile
-import threading
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fixtures"))
+import spawn_server  # noqa: E402
 
 SKIP = 77
 
@@ -24,29 +24,6 @@ SKIP = 77
 def fail(msg):
     print("FAIL: " + msg, file=sys.stderr)
     sys.exit(1)
-
-
-def start_server(binary):
-    srv = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--log-format", "json"],
-                           stderr=subprocess.PIPE, text=True)
-    log, port = [], None
-    deadline = time.time() + 15
-    while time.time() < deadline and port is None:
-        line = srv.stderr.readline()
-        if not line:
-            break
-        log.append(line)
-        try:
-            ev = json.loads(line)
-        except ValueError:
-            continue
-        if ev.get("event") == "listening":
-            port = ev["port"]
-    if port is None:
-        srv.kill()
-        fail("the server did not start: " + "".join(log))
-    threading.Thread(target=lambda: [log.append(x) for x in srv.stderr], daemon=True).start()
-    return srv, port, log
 
 
 def main():
@@ -90,7 +67,7 @@ def main():
     if abs(l2 * l2 - 0.98) > 2e-4:
         fail("||u||^2 = %.6f, expected 0.98" % (l2 * l2))
 
-    srv, port, log = start_server(a.server)
+    srv, port, log = spawn_server.start(a.server)
     out = tempfile.mkdtemp(prefix="amesh-pyloop-")
     path = os.path.join(out, "py.csv")
     try:

@@ -8,15 +8,15 @@ then SIGTERM -> exit 0.
 Exit code 77 (skip) when python3-grpcio or python3-protobuf is missing.
 """
 import argparse
-import json
 import math
 import os
 import signal
 import subprocess
 import sys
 import tempfile
-import threading
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fixtures"))
+import spawn_server  # noqa: E402
 
 SKIP = 77
 
@@ -26,35 +26,10 @@ def fail(msg):
     sys.exit(1)
 
 
-def start(binary, *flags):
-    """A spawned amesh-server on a free loopback port: (process, port, its log lines)."""
-    srv = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--log-format", "json"] +
-                           list(flags), stderr=subprocess.PIPE, text=True)
-    log, port = [], None
-    deadline = time.time() + 15
-    while time.time() < deadline and port is None:
-        line = srv.stderr.readline()
-        if not line:
-            break
-        log.append(line)
-        try:
-            ev = json.loads(line)
-        except ValueError:
-            continue
-        if ev.get("event") == "listening":
-            port = ev["port"]
-    if port is None:
-        srv.kill()
-        fail("the server did not start: " + "".join(log))
-    # Keep draining its stderr so that it never blocks on a full pipe.
-    threading.Thread(target=lambda: [log.append(x) for x in srv.stderr], daemon=True).start()
-    return srv, port, log
-
-
 def no_reflection(binary):
     """--no-reflection: the reflection service answers UNIMPLEMENTED, health still serves."""
     import grpc
-    srv, port, log = start(binary, "--no-reflection")
+    srv, port, log = spawn_server.start(binary, "--no-reflection")
     try:
         channel = grpc.insecure_channel("127.0.0.1:%d" % port)
         reflect = channel.stream_stream(
@@ -100,7 +75,7 @@ def main():
     from amesh.v1 import mesh_adapter_pb2_grpc as pb_grpc
     from google.rpc import error_details_pb2, status_pb2
 
-    srv, port, log = start(a.server)
+    srv, port, log = spawn_server.start(a.server)
 
     try:
         channel = grpc.insecure_channel("127.0.0.1:%d" % port)
