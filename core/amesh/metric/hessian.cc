@@ -155,14 +155,14 @@ bool fit_patch(const Mesh& mesh, std::span<const double> values, Index v,
   if constexpr (K == 10) {
     // The cubic (boundary vertices only) by SVD of the design matrix itself: the normal
     // equations square its condition number, and lost quadratics' exactness to ~3e-9.
-    Eigen::Matrix<double, Eigen::Dynamic, K> a(static_cast<Eigen::Index>(patch.size()), K);
+    // Dynamic in both dimensions: Eigen's thin SVD needs a dynamic number of columns.
+    Eigen::MatrixXd a(static_cast<Eigen::Index>(patch.size()), K);
     Eigen::VectorXd rhs(static_cast<Eigen::Index>(patch.size()));
     for (std::size_t i = 0; i < patch.size(); ++i) {
       a.row(static_cast<Eigen::Index>(i)) = row_of(patch[i]).transpose();
       rhs(static_cast<Eigen::Index>(i)) = values[patch[i]] - fv;
     }
-    Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, K>> svd(
-        a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const auto& sv = svd.singularValues();  // descending
     if (!(sv(0) > 0.0)) {
       h = {};
