@@ -131,6 +131,57 @@ Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx, double* estim
   return resource_exhausted(buf);
 }
 
+// The metric's integral over the domain (about the vertex count it asks for) by the midpoint
+// rule on an n x n grid of the bounding box, inside by the even-odd rule along each row.
+double domain_complexity(const Domain& domain, Vec2 lo, Vec2 hi, gen::Context& ctx,
+                         LocateHint& hint, int n) {
+  const double dx = (hi.x - lo.x) / n, dy = (hi.y - lo.y) / n;
+  double total = 0;
+  std::vector<double> xs;
+  for (int j = 0; j < n; ++j) {
+    const double y = lo.y + (j + 0.5) * dy;
+    xs.clear();
+    for (const BoundaryLoop& l : domain.loops) {
+      const std::size_t m = l.points.size();
+      for (std::size_t k = 0; k < m; ++k) {
+        const Vec2 a = l.points[k], b = l.points[(k + 1) % m];
+        if ((a.y > y) != (b.y > y)) xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+      }
+    }
+    std::sort(xs.begin(), xs.end());
+    std::size_t c = 0;  // crossings left of the sample
+    for (int i = 0; i < n; ++i) {
+      const double x = lo.x + (i + 0.5) * dx;
+      while (c < xs.size() && xs[c] < x) ++c;
+      if (c % 2 == 1) total += ctx.metric({x, y}, hint).sqrt_det() * dx * dy;
+    }
+    if (ctx.cancelled(1)) return total;
+  }
+  return total;
+}
+
+// Before any boundary point is made, a metric whose integral over the domain is far above
+// max_vertices is refused by that estimate on a grid of the domain's box (refuse_far_too_fine()
+// says it again, better, from the initial triangulation, but reaching that can take minutes: a
+// uniform size of 1e-7 on the unit square made 4e7 boundary points, 174 s and 11 GB, and then
+// failed to triangulate them). Refused only when two grids agree within a factor 2, as there.
+Status refuse_domain_far_too_fine(const Domain& domain, gen::Context& ctx) {
+  const double limit = 2.0 * static_cast<double>(ctx.options().max_vertices);
+  Vec2 lo, hi;
+  domain.bounds(lo, hi);
+  LocateHint hint;
+  const double c1 = domain_complexity(domain, lo, hi, ctx, hint, 32);
+  if (!(c1 > limit)) return {};
+  const double c2 = domain_complexity(domain, lo, hi, ctx, hint, 128);
+  if (!(c2 > limit && std::max(c1, c2) < 2.0 * std::min(c1, c2))) return {};
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "the metric asks for about %.3g vertices (its integral over the domain), more "
+                "than max_vertices = %lld: coarsen it (hmin) or raise max_vertices",
+                std::min(c1, c2), static_cast<long long>(ctx.options().max_vertices));
+  return resource_exhausted(buf);
+}
+
 // The graded background, never coarser than the input metric: the intersection of the two at
 // each point. Gradation only refines at the vertices it grades, but between them the background
 // interpolates, and where the input metric varies faster than its mesh (a boundary layer's first
@@ -212,6 +263,8 @@ Status build_scaffold(const AdaptInput& input, const AdaptOptions& options, gen:
 Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Context& ctx,
                 gen::Context& report_ctx, AdaptResult& result, StageClock& clock) {
   ctx.progress("boundary", 0.0, 0);
+  AMESH_RETURN_IF_ERROR(refuse_domain_far_too_fine(input.domain, ctx));
+  if (ctx.cancelled(1)) return cancelled("cancelled before the boundary");
   gen::BoundaryPoints bp;
   {  // The boundary in the bend-capped metric at every point it measures (a boundary layer on a
      // curved wall: the wall's spacing is the layer's long size).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "amesh/geometry/predicates.h"
@@ -42,7 +43,8 @@ struct Piece {
   double len;
 };
 
-// Returns false when more than `budget` pieces would be needed (a metric no mesh can meet).
+// Returns false when more than `budget` pieces would be needed (a metric no mesh can meet), or
+// when the context is cancelled.
 bool measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piece_len,
                      std::vector<Piece>& out, std::size_t budget) {
   const double L = norm(b - a);
@@ -60,7 +62,7 @@ bool measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piec
                      a + (b - a) * (static_cast<double>(i + 1) / m), 0});
   }
   while (!stack.empty()) {
-    if (out.size() + stack.size() > budget) return false;
+    if (out.size() + stack.size() > budget || ctx.cancelled(4096)) return false;
     Item it = stack.back();
     stack.pop_back();
     const Vec2 e = it.b - it.a;
@@ -77,6 +79,21 @@ bool measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piec
     out.push_back({it.a, it.b, l});
   }
   return true;
+}
+
+// The loops' metric length by the midpoint rule on `per` pieces of every segment: a cheap
+// estimate of how many boundary points the metric asks for.
+double estimate_length(const std::vector<Loop>& loops, Context& ctx, LocateHint& hint, int per) {
+  double total = 0;
+  for (const Loop& l : loops) {
+    const std::size_t n = l.p.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 a = l.p[k], e = (l.p[(k + 1) % n] - a) * (1.0 / per);
+      for (int i = 0; i < per; ++i) total += ctx.metric(a + e * (i + 0.5), hint).length(e);
+      if (ctx.cancelled(256)) return total;
+    }
+  }
+  return total;
 }
 
 // A point of a resampled curve and the index of the piece it lies on.
@@ -178,6 +195,25 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
   BoundaryPoints out;
   LocateHint hint;
   std::vector<Piece> pieces;
+  // A boundary far longer in the metric than max_vertices points is refused before it is
+  // measured piece by piece, which allocates up to 8 pieces a point first (a uniform size of
+  // 1e-9: 51 s and 7 GB). Refused only when two estimates both exceed twice the limit and
+  // agree within a factor 2: a sample that lands in a spot finer than the samples' spacing
+  // overestimates, and the two then disagree.
+  const double limit = 2.0 * static_cast<double>(ctx.options().max_vertices);
+  const double b1 = estimate_length(loops, ctx, hint, 2);
+  if (ctx.cancelled(1)) return cancelled("cancelled during boundary discretisation");
+  if (b1 > limit) {
+    const double b2 = estimate_length(loops, ctx, hint, 16);
+    if (b2 > limit && std::max(b1, b2) < 2.0 * std::min(b1, b2)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "the boundary alone asks for about %.3g points in this metric, more than "
+                    "max_vertices = %lld: coarsen it (hmin) or raise max_vertices",
+                    std::min(b1, b2), static_cast<long long>(ctx.options().max_vertices));
+      return resource_exhausted(buf);
+    }
+  }
   for (const Loop& l : loops) {
     const std::size_t n = l.p.size();
     // Break points: corners and ref changes; a loop without any starts at its first vertex.
@@ -209,7 +245,9 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
         // mesh fits in max_vertices.
         const std::size_t budget = static_cast<std::size_t>(
             std::min<std::int64_t>(8 * ctx.options().max_vertices + (1 << 20), 1LL << 31));
+        if (ctx.cancelled(64)) return cancelled("cancelled during boundary discretisation");
         if (!measure_segment(l.p[k % n], l.p[(k + 1) % n], ctx, hint, piece_len, pieces, budget)) {
+          if (ctx.was_cancelled()) return cancelled("cancelled during boundary discretisation");
           return resource_exhausted("the boundary alone would need more than max_vertices = " +
                                     std::to_string(ctx.options().max_vertices) +
                                     " points in this metric");

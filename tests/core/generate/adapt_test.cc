@@ -1284,6 +1284,37 @@ TEST(Adapt, MetricFarFinerThanMaxVerticesIsRefusedBeforeTheFront) {
   EXPECT_GE(hit, 1);
 }
 
+TEST(Adapt, BoundaryFarFinerThanMaxVerticesIsRefusedBeforeItIsMeasured) {
+  // A uniform size of 1e-9 or 1e-7 with the default 50M cap: the boundary alone asks for 4e9 or
+  // 4e7 points, the interior for 1e18 or 1e14. Measuring the boundary piece by piece first took
+  // 51 s and 7 GB (1e-9) before the pieces' budget refused it; at 1e-7 it was measured, and the
+  // triangulation of its 4e7 points failed after 174 s and 11 GB (INTERNAL: point location
+  // failed). The estimates refuse both before any boundary point is made, naming the size.
+  for (double h : {1e-9, 1e-7}) {
+    SCOPED_TRACE("h " + std::to_string(h));
+    bool triangulated = false;
+    auto r = adapt({Domain::unit_square(), analytic("uniform", {{"h", h}})}, AdaptOptions{},
+                   [&](const Progress& p) { triangulated |= p.stage == "triangulate"; });
+    ASSERT_FALSE(r.has_value());
+    EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted);
+    EXPECT_NE(r.status().message().find("asks for about"), std::string::npos)
+        << r.status().to_string();
+    EXPECT_FALSE(triangulated);
+  }
+  // A boundary long in the metric inside a coarse domain: a thin fine band along the bottom
+  // wall only (2e4 points along it, about 1e3 vertices inside it) with a cap of 5000: the
+  // boundary's estimate refuses it.
+  auto band = std::make_shared<test::FnField>(
+      [](Vec2 p) { return p.y < 1e-6 ? Metric2::isotropic(5e-5) : Metric2::isotropic(0.05); });
+  AdaptOptions small;
+  small.max_vertices = 5000;
+  auto b = adapt({Domain::unit_square(), band}, small);
+  ASSERT_FALSE(b.has_value());
+  EXPECT_EQ(b.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(b.status().message().find("the boundary alone asks for about"), std::string::npos)
+      << b.status().to_string();
+}
+
 TEST(Adapt, InvalidInput) {
   auto f = analytic("uniform", {{"h", 0.05}});
   {
