@@ -70,8 +70,15 @@ Expected<std::unique_ptr<AmeshServer>> AmeshServer::start(ServerOptions o) {
   quota.SetMaxThreads(std::max(64, 4 * capacity + 32));
   b.SetResourceQuota(quota);
   s->server_ = b.BuildAndStart();
-  if (!s->server_ || s->port_ == 0)
+  if (!s->server_ || s->port_ == 0) {
+    // gRPC says only that the port could not be added; with TLS a certificate and key that
+    // do not parse or do not go together fail the same way, and are the likelier cause.
+    if (creds != nullptr && (!o.tls_cert_pem.empty() || !o.tls_key_pem.empty()))
+      return io_error("cannot listen on '" + o.listen +
+                      "' with TLS: the certificate and key do not parse or do not go together "
+                      "(--tls-cert, --tls-key, --client-ca), or the address is in use or invalid");
     return io_error("cannot listen on '" + o.listen + "' (address in use or invalid)");
+  }
   if (auto* health = s->server_->GetHealthCheckService()) {
     health->SetServingStatus(true);
     health->SetServingStatus(kServiceName, true);

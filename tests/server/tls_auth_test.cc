@@ -152,6 +152,18 @@ TEST(Tls, InconsistentOptionsAreRejectedAtStart) {
   EXPECT_FALSE(AmeshServer::start(o2));
 }
 
+TEST(Tls, AKeyThatIsNotTheCertificatesIsNamedAsSuch) {
+  // The rogue key with the server's certificate: gRPC cannot add the port, which was reported
+  // as "address in use".
+  REQUIRE_PKI();
+  ServerOptions o = tls_server(false);
+  o.listen = "127.0.0.1:0";
+  o.tls_key_pem = pki().rogue_key;
+  auto s = AmeshServer::start(o);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.status().message(), HasSubstr("certificate and key"));
+}
+
 ServiceOptions with_token(const std::string& token) {
   auto o = testing::service_options(testing::fake_grid_adapt(3));
   o.auth_token = token;
