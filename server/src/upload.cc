@@ -393,7 +393,10 @@ grpc::Status UploadAssembler::add(const v1::AdaptRequest& m) {
 
 grpc::Status UploadAssembler::finish() {
   if (!have_header_)
-    return bad_request("header", "no header received (the request stream was empty)");
+    return bad_request(
+        "header",
+        "no header received (the request stream was empty, or its first message did not "
+        "parse as an AdaptRequest)");
   const v1::AdaptHeader& h = up_.header;
   const std::uint64_t nv = h.num_vertices();
   auto count = [](const char* what, std::uint64_t got, std::uint64_t want, const char* hname) {
