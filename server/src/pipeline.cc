@@ -280,6 +280,13 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
   Expected<AdaptResult> r =
       adapt(input, to_core_options(header.options(), limits), progress, cancel);
   if (!r) return to_grpc(r.status(), "request");
+  // Never answered OK with a mesh the report found invalid (the report is skipped on request).
+  const QualityReport::Validity& valid = r->report.validity;
+  if (!valid.ok && !valid.first_problem.empty())
+    return grpc::Status(grpc::StatusCode::INTERNAL,
+                        clip_text("the generated mesh is not valid (" + valid.first_problem +
+                                      "): refused rather than sent",
+                                  1024));
   out->result = std::move(*r);
   out->server_timings.push_back({"server.adapt", since(t_adapt)});
 

@@ -37,6 +37,11 @@ const char* payload_name(v1::AdaptRequest::PayloadCase c) {
 
 bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 
+// Bounds on the sent coordinates (their squares must stay finite; a domain must span enough
+// doubles for the sizes a metric can ask of it).
+constexpr double kMaxCoordinate = 1e100;
+constexpr double kMinRelativeSpan = 1e-9;
+
 // Refs of one chunk: none in every chunk, or one per element in every chunk.
 template <typename Refs>
 grpc::Status check_refs(const char* array, std::uint64_t elements, const Refs& refs,
@@ -427,6 +432,27 @@ grpc::Status UploadAssembler::finish() {
           fmt::format("coordinate is {} (vertex {}, {})",
                       std::isnan(up_.xy[k]) ? "NaN" : "infinite", k / 2, k % 2 == 0 ? "x" : "y"));
   }
+  // Coordinates whose squares overflow (areas, metric lengths), or a domain so small against
+  // its distance from the origin that doubles cannot tell its points apart, are refused: such
+  // a request was answered OK after minutes with an empty or NaN mesh.
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, far = 0;
+  for (std::size_t k = 0; k < up_.xy.size(); ++k) {
+    lo[k % 2] = std::min(lo[k % 2], up_.xy[k]);
+    hi[k % 2] = std::max(hi[k % 2], up_.xy[k]);
+    far = std::max(far, std::abs(up_.xy[k]));
+  }
+  if (far > kMaxCoordinate)
+    return bad_request("vertices.xy", fmt::format("a coordinate of magnitude {:.3g}, above {:.0e}: "
+                                                  "scale the domain",
+                                                  far, kMaxCoordinate));
+  const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  if (nv > 0 && !(span > kMinRelativeSpan * far))
+    return bad_request(
+        "vertices.xy",
+        fmt::format("the domain spans {:.3g} at {:.3g} from the origin: below {:.0e} "
+                    "of it, too few doubles to mesh it; translate it nearer the "
+                    "origin",
+                    span, far, kMinRelativeSpan));
   const std::uint32_t n = static_cast<std::uint32_t>(nv);
   for (std::size_t k = 0; k < up_.triangles.size(); ++k) {
     if (up_.triangles[k] >= n)

@@ -96,6 +96,22 @@ TEST(Service, EchoedLongNamesAreCutAndKeepTheirCode) {
   EXPECT_LT(p.error().message.size(), 1400u);
 }
 
+TEST(Service, AnInvalidMeshIsNeverAnsweredOk) {
+  // A generator whose report finds its mesh invalid: the server answers INTERNAL naming the
+  // problem, not OK with the mesh.
+  auto bad = [](const AdaptInput& in, const AdaptOptions& o, const ProgressFn& p,
+                const CancelFn& c) -> Expected<AdaptResult> {
+    auto r = testing::fake_grid_adapt(2)(in, o, p, c);
+    if (r) r->report.validity.first_problem = "triangle 3 has negative area";
+    return r;
+  };
+  TestServer ts(testing::service_options(bad));
+  auto r = ts.client().adapt(testing::square_job(), {}, in(10s));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, grpc::StatusCode::INTERNAL);
+  EXPECT_THAT(r.error().message, HasSubstr("triangle 3 has negative area"));
+}
+
 TEST(Service, NoBoundaryAtAllIsInvalid) {
   TestServer ts(testing::service_options(testing::fake_grid_adapt(2)));
   client::Job job = testing::square_job();

@@ -271,6 +271,21 @@ TEST(Upload, TransferNeedsTriangles) {
   expect_bad(assemble(job), "header.transfer_fields", "triangles");
 }
 
+TEST(Upload, CoordinatesTooLargeOrADomainTooFarFromTheOriginAreInvalid) {
+  client::Job job = testing::square_job();
+  for (double& c : job.mesh.xy) c *= 1e200;
+  expect_bad(assemble(job), "vertices.xy", "scale the domain");
+  job = testing::square_job();
+  for (std::size_t k = 0; k < job.mesh.xy.size(); ++k) job.mesh.xy[k] += 1e12;
+  expect_bad(assemble(job), "vertices.xy", "translate it nearer the origin");
+  job = testing::square_job();  // small, or far, but both in proportion: accepted
+  for (double& c : job.mesh.xy) c = c * 1e-30 + 1e-25;
+  EXPECT_TRUE(assemble(job).ok());
+  job = testing::square_job();
+  for (double& c : job.mesh.xy) c = c * 1e6 + 1e12;
+  EXPECT_TRUE(assemble(job).ok());
+}
+
 TEST(Upload, DuplicateFieldNames) {
   client::Job job = testing::grid_job(2, 0.5);
   job.fields.push_back({"u", std::vector<double>(9, 1.0)});
