@@ -121,43 +121,9 @@ Status refuse_far_too_fine(const gen::Tri& tri, gen::Context& ctx, double* estim
   const double c1 = gen::metric_complexity(tri, ctx, 256, 0);
   *estimate = c1;
   if (!(c1 > limit / 8)) return {};  // (NaN from a bad tensor: metric() reports it)
-  const double c2 = gen::metric_complexity(tri, ctx, 2048, 1);
-  if (!(c1 > limit && c2 > limit && std::max(c1, c2) < 2.0 * std::min(c1, c2))) return {};
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "the metric asks for about %.3g vertices (its integral over the domain), more "
-                "than max_vertices = %lld: coarsen it (hmin) or raise max_vertices",
-                std::min(c1, c2), static_cast<long long>(ctx.options().max_vertices));
-  return resource_exhausted(buf);
-}
-
-// The metric's integral over the domain (about the vertex count it asks for) by the midpoint
-// rule on an n x n grid of the bounding box, inside by the even-odd rule along each row.
-double domain_complexity(const Domain& domain, Vec2 lo, Vec2 hi, gen::Context& ctx,
-                         LocateHint& hint, int n) {
-  const double dx = (hi.x - lo.x) / n, dy = (hi.y - lo.y) / n;
-  double total = 0;
-  std::vector<double> xs;
-  for (int j = 0; j < n; ++j) {
-    const double y = lo.y + (j + 0.5) * dy;
-    xs.clear();
-    for (const BoundaryLoop& l : domain.loops) {
-      const std::size_t m = l.points.size();
-      for (std::size_t k = 0; k < m; ++k) {
-        const Vec2 a = l.points[k], b = l.points[(k + 1) % m];
-        if ((a.y > y) != (b.y > y)) xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
-      }
-    }
-    std::sort(xs.begin(), xs.end());
-    std::size_t c = 0;  // crossings left of the sample
-    for (int i = 0; i < n; ++i) {
-      const double x = lo.x + (i + 0.5) * dx;
-      while (c < xs.size() && xs[c] < x) ++c;
-      if (c % 2 == 1) total += ctx.metric({x, y}, hint).sqrt_det() * dx * dy;
-    }
-    if (ctx.cancelled(1)) return total;
-  }
-  return total;
+  return gen::refuse_estimates(
+      c1, [&] { return gen::metric_complexity(tri, ctx, 2048, 1); }, ctx.options().max_vertices,
+      "the metric", "vertices (its integral over the domain)");
 }
 
 // Before any boundary point is made, a metric whose integral over the domain is far above
@@ -167,19 +133,12 @@ double domain_complexity(const Domain& domain, Vec2 lo, Vec2 hi, gen::Context& c
 // failed to triangulate them). Refused only when two grids agree within a factor 2, as there.
 Status refuse_domain_far_too_fine(const Domain& domain, gen::Context& ctx) {
   const double limit = 2.0 * static_cast<double>(ctx.options().max_vertices);
-  Vec2 lo, hi;
-  domain.bounds(lo, hi);
   LocateHint hint;
-  const double c1 = domain_complexity(domain, lo, hi, ctx, hint, 32);
+  const double c1 = gen::domain_complexity(domain, ctx, hint, 32);
   if (!(c1 > limit)) return {};
-  const double c2 = domain_complexity(domain, lo, hi, ctx, hint, 128);
-  if (!(c2 > limit && std::max(c1, c2) < 2.0 * std::min(c1, c2))) return {};
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "the metric asks for about %.3g vertices (its integral over the domain), more "
-                "than max_vertices = %lld: coarsen it (hmin) or raise max_vertices",
-                std::min(c1, c2), static_cast<long long>(ctx.options().max_vertices));
-  return resource_exhausted(buf);
+  return gen::refuse_estimates(
+      c1, [&] { return gen::domain_complexity(domain, ctx, hint, 128); },
+      ctx.options().max_vertices, "the metric", "vertices (its integral over the domain)");
 }
 
 // The graded background, never coarser than the input metric: the intersection of the two at

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "amesh/generate/complexity.h"
 #include "amesh/geometry/predicates.h"
 #include "amesh/metric/metric_field.h"
 
@@ -200,19 +201,12 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
   // 1e-9: 51 s and 7 GB). Refused only when two estimates both exceed twice the limit and
   // agree within a factor 2: a sample that lands in a spot finer than the samples' spacing
   // overestimates, and the two then disagree.
-  const double limit = 2.0 * static_cast<double>(ctx.options().max_vertices);
   const double b1 = estimate_length(loops, ctx, hint, 2);
   if (ctx.cancelled(1)) return cancelled("cancelled during boundary discretisation");
-  if (b1 > limit) {
-    const double b2 = estimate_length(loops, ctx, hint, 16);
-    if (b2 > limit && std::max(b1, b2) < 2.0 * std::min(b1, b2)) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "the boundary alone asks for about %.3g points in this metric, more than "
-                    "max_vertices = %lld: coarsen it (hmin) or raise max_vertices",
-                    std::min(b1, b2), static_cast<long long>(ctx.options().max_vertices));
-      return resource_exhausted(buf);
-    }
+  if (b1 > 2.0 * static_cast<double>(ctx.options().max_vertices)) {
+    AMESH_RETURN_IF_ERROR(refuse_estimates(
+        b1, [&] { return estimate_length(loops, ctx, hint, 16); }, ctx.options().max_vertices,
+        "the boundary alone", "points in this metric"));
   }
   for (const Loop& l : loops) {
     const std::size_t n = l.p.size();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 namespace amesh::gen {
@@ -44,6 +45,48 @@ double metric_complexity(const Tri& tri, Context& ctx, int samples, int sequence
     sum += ctx.metric(p, h).sqrt_det();
   }
   return total * sum / samples;
+}
+
+double domain_complexity(const Domain& domain, Context& ctx, LocateHint& hint, int n) {
+  Vec2 lo, hi;
+  domain.bounds(lo, hi);
+  const double dx = (hi.x - lo.x) / n, dy = (hi.y - lo.y) / n;
+  double total = 0;
+  std::vector<double> xs;
+  for (int j = 0; j < n; ++j) {
+    const double y = lo.y + (j + 0.5) * dy;
+    xs.clear();
+    for (const BoundaryLoop& l : domain.loops) {
+      const std::size_t m = l.points.size();
+      for (std::size_t k = 0; k < m; ++k) {
+        const Vec2 a = l.points[k], b = l.points[(k + 1) % m];
+        if ((a.y > y) != (b.y > y)) xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+      }
+    }
+    std::sort(xs.begin(), xs.end());
+    std::size_t c = 0;  // crossings left of the sample
+    for (int i = 0; i < n; ++i) {
+      const double x = lo.x + (i + 0.5) * dx;
+      while (c < xs.size() && xs[c] < x) ++c;
+      if (c % 2 == 1) total += ctx.metric({x, y}, hint).sqrt_det() * dx * dy;
+    }
+    if (ctx.cancelled(1)) return total;
+  }
+  return total;
+}
+
+Status refuse_estimates(double first, const std::function<double()>& second,
+                        std::int64_t max_vertices, const char* subject, const char* unit) {
+  const double limit = 2.0 * static_cast<double>(max_vertices);
+  if (!(first > limit)) return {};
+  const double again = second();
+  if (!(again > limit && std::max(first, again) < 2.0 * std::min(first, again))) return {};
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%s asks for about %.3g %s, more than max_vertices = %lld: coarsen it (hmin) or "
+                "raise max_vertices",
+                subject, std::min(first, again), unit, static_cast<long long>(max_vertices));
+  return resource_exhausted(buf);
 }
 
 }  // namespace amesh::gen

@@ -6,7 +6,12 @@
 // triangulation to refuse, before the front starts, a metric far finer than max_vertices allows.
 #pragma once
 
+#include <cstdint>
+#include <functional>
+
+#include "amesh/common/status.h"
 #include "amesh/generate/context.h"
+#include "amesh/generate/domain.h"
 #include "amesh/generate/triangulation.h"
 
 namespace amesh::gen {
@@ -17,5 +22,16 @@ namespace amesh::gen {
 // two calls with different offsets are independent estimates). Deterministic; 0 for a
 // triangulation without area.
 double metric_complexity(const Tri& tri, Context& ctx, int samples, int sequence = 0);
+
+// C estimated before any triangulation, by the midpoint rule on an n x n grid of the domain's
+// bounding box, inside by the even-odd rule along each row (holes included).
+double domain_complexity(const Domain& domain, Context& ctx, LocateHint& hint, int n);
+
+// RESOURCE_EXHAUSTED "<subject> asks for about N <unit>, more than max_vertices = ..." when a
+// first estimate and a second, independent one (computed only then) both exceed twice
+// max_vertices and agree within a factor 2: a sample that lands in a spot finer than the
+// samples' spacing over- or underestimates at random, and the two then disagree.
+Status refuse_estimates(double first, const std::function<double()>& second,
+                        std::int64_t max_vertices, const char* subject, const char* unit);
 
 }  // namespace amesh::gen
