@@ -1,4 +1,4 @@
-# Benchmarks: programs that print tables (not timed tests). See README "Benchmarks".
+# Benchmarks: programs that print tables (not timed tests). See docs/benchmarks.md.
 find_package(CLI11 REQUIRED)
 add_executable(amesh_bench amesh_bench.cc bamg_runner.cc)
 target_link_libraries(amesh_bench PRIVATE amesh::core CLI11::CLI11)
@@ -9,7 +9,7 @@ target_link_libraries(amesh_stress PRIVATE amesh::core CLI11::CLI11)
 target_include_directories(amesh_stress PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/generate)
 amesh_warnings(amesh_stress)
 
-# stress_sweep: 60 random domain/metric cases (README "Benchmarks"), a few seconds, and
+# stress_sweep: 60 random domain/metric cases (docs/benchmarks.md), a few seconds, and
 # stress_sweep_shapes: 40 of the other domains (airfoils, wedges, stars, disks, narrow gaps,
 # combs); each fails when a run errors, a mesh is invalid or has an edge above 2 in the metric
 # (seeds 0-999 of either set: none). stress_thin_shock: seed 749, a circular shock 0.004 wide
