@@ -254,15 +254,10 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
     const double ratio =
         ms.has_sample_gradation() ? ms.sample_gradation() : kDefaultSampleGradation;
     if (ratio > 1.0) {
-      // Bad tensors are named as the background's own check names them, before grading.
-      for (std::size_t v = 0; v < metrics.size(); ++v) {
-        if (!metrics[v].is_spd())
-          return to_grpc(
-              metrics[v].validate("background field: metric at vertex " + std::to_string(v)),
-              "metric");
-      }
-      AMESH_GRPC_RETURN_IF_ERROR(
-          to_grpc(apply_gradation(mesh, metrics, ratio), "header.metric.sample_gradation"));
+      // Its input check names a bad tensor ("metric at vertex 12: ...") as the background's
+      // own does, so the same field is blamed.
+      const Status graded = apply_gradation(mesh, metrics, ratio);
+      if (!graded.ok()) return to_grpc(graded, field_of_background_error(graded));
     }
     auto bg = BackgroundField::create(triangles_only(mesh), std::move(metrics),
                                       interpolation_of(ms.interpolation()));

@@ -112,6 +112,20 @@ TEST(Service, AnInvalidMeshIsNeverAnsweredOk) {
   EXPECT_THAT(r.error().message, HasSubstr("triangle 3 has negative area"));
 }
 
+TEST(Service, ANonPositiveMetricTensorNamesItsVertex) {
+  // Graded (the default) or not, the tensor at vertex 5 is blamed on the field "metric" (the
+  // upload checks every tensor before the pipeline grades them).
+  TestServer ts(testing::service_options());
+  for (double g : {2.0, 0.0}) {
+    client::Job job = testing::grid_job(4, 0.2);
+    job.metric[3 * 5] = -1.0;
+    job.header.mutable_metric()->set_sample_gradation(g);
+    auto r = ts.client().adapt(job, {}, in(10s));
+    expect_invalid(r, "metric");
+    EXPECT_THAT(r.error().message, HasSubstr("vertex 5")) << g;
+  }
+}
+
 TEST(Service, NoBoundaryAtAllIsInvalid) {
   TestServer ts(testing::service_options(testing::fake_grid_adapt(2)));
   client::Job job = testing::square_job();
