@@ -7,7 +7,13 @@
 #include <optional>
 #include <stdexcept>
 
-#include "amesh/generate/advance.h"
+#include "amesh/generate/edge_measure.h"
+#include "amesh/generate/fill.h"
+#include "amesh/generate/flips.h"
+#include "amesh/generate/front.h"
+#include "amesh/generate/keyset.h"
+#include "amesh/generate/repair.h"
+#include "amesh/generate/scaffold.h"
 #include "amesh/generate/boundary.h"
 #include "amesh/generate/complexity.h"
 #include "amesh/generate/context.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "amesh/generate/advance.h"
+#include "amesh/generate/triangulation.h"
 #include "amesh/geometry/predicates.h"
 
 namespace amesh::gen {

@@ -18,10 +18,6 @@ void Tri::reserve(std::size_t vertices, std::size_t triangles) {
   nbr.reserve(triangles);
   ref.reserve(triangles);
   alive.reserve(triangles);
-  near_marks.tri.reserve(triangles);
-  near_marks.vertex.reserve(vertices);
-  advise_huge_pages(near_marks.tri);
-  advise_huge_pages(near_marks.vertex);
   advise_huge_pages(xy);
   advise_huge_pages(met);
   advise_huge_pages(lm);
@@ -435,9 +431,13 @@ void Tri::compact() {
     for (Index x : v[t]) vt[x] = t;
 }
 
-}  // namespace amesh::gen
-
-namespace amesh::gen {
+Index triangle_with_edge(const Tri& tri, Index a, Index b, std::vector<Index>& ring) {
+  ring.clear();
+  tri.ring(a, ring);
+  for (Index r : ring)
+    if (tri.edge_index(r, a, b) >= 0) return r;
+  return kNone;
+}
 
 std::string check_tri(const Tri& tri) {
   for (Index t = 0; t < tri.num_tri_slots(); ++t) {

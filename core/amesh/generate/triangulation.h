@@ -71,18 +71,6 @@ class Tri {
   std::vector<std::array<std::int32_t, 3>> ref;
   std::vector<std::uint8_t> alive;
   Index scaffold_alive = 0;  // vertices flagged kVScaffold (see insert_scaffold())
-  // Scratch of the insertions' closeness checks (advance.cc's Inserter): a stamp per triangle
-  // slot and per vertex, which outlives each stage's Inserter, so that a big mesh's marks are
-  // faulted in once per run instead of once per stage (~10 MB each at 1M vertices, ~10 stages).
-  // A mark counts when it equals the current stamp; stamps only grow (all cleared on a wrap),
-  // so marks left by earlier calls, or by slots renumbered since, never count.
-  struct NearMarks {
-    std::vector<std::uint32_t> tri;
-    std::uint32_t tri_stamp = 0;
-    std::vector<std::uint32_t> vertex;
-    std::uint32_t vertex_stamp = 0;
-  };
-  NearMarks near_marks;
 
   Index num_vertices() const { return static_cast<Index>(xy.size()); }
   Index num_tri_slots() const { return static_cast<Index>(v.size()); }
@@ -164,9 +152,10 @@ class Tri {
   bool merge_star4(Index x, const std::vector<Index>& r, std::vector<Index>& changed);
 };
 
-}  // namespace amesh::gen
+// A live triangle with the edge {a, b} (found in a's ring, which `ring` is left holding), or
+// kNone when the edge is gone.
+Index triangle_with_edge(const Tri& tri, Index a, Index b, std::vector<Index>& ring);
 
-namespace amesh::gen {
 // Debug aid: the first inconsistency found (orientation, neighbour symmetry, vt), or "".
 std::string check_tri(const Tri& tri);
 }  // namespace amesh::gen

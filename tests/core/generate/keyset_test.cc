@@ -1,4 +1,4 @@
-// KeySet (advance.h): the generator's open-addressing set of edge and triangle keys.
+// KeySet (keyset.h): the generator's open-addressing set of edge and triangle keys.
 #include <cstdint>
 #include <random>
 #include <set>
@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "amesh/generate/advance.h"
+#include "amesh/generate/keyset.h"
 
 namespace amesh {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "amesh/generate/advance.h"
+#include "amesh/generate/placement.h"
 #include "gen_test_util.h"
 
 namespace amesh {
@@ -17,7 +17,7 @@ constexpr double kPi = std::numbers::pi;
 Vec2 at_angle(double deg) { return {std::cos(deg * kPi / 180), std::sin(deg * kPi / 180)}; }
 
 struct Placed {
-  gen::Placement1 pl;
+  gen::PlacedPoint pl;
   double step_len;  // metric length of p - s under the constant metric
 };
 
@@ -134,8 +134,8 @@ TEST(Placement, WallPassStepsAlongTheOtherEigenvectorWhereTheFirstRunsAlongTheWa
   test::Ctx c(test::constant_field(m));
   const Vec2 s{0.3, 0.7};
   LocateHint h1, h2;
-  const gen::Placement1 first = gen::place_point(c.ctx, s, m, h1, n, 1.0, true);
-  const gen::Placement1 second = gen::place_point(c.ctx, s, m, h2, n, 1.0, true, true);
+  const gen::PlacedPoint first = gen::place_point(c.ctx, s, m, h1, n, 1.0, true);
+  const gen::PlacedPoint second = gen::place_point(c.ctx, s, m, h2, n, 1.0, true, true);
   expect_vec(first.dir, at_angle(8), 1e-12, "first pass: the fine eigenvector");
   expect_vec(second.dir, at_angle(98), 1e-12, "second pass: the long one");
   EXPECT_NEAR(m.length(second.p - s), 1.0, 1e-9);
@@ -144,8 +144,8 @@ TEST(Placement, WallPassStepsAlongTheOtherEigenvectorWhereTheFirstRunsAlongTheWa
   // A normal along the fine direction (a front along the layer): the same either way.
   const Vec2 along = at_angle(8);
   LocateHint h3, h4;
-  const gen::Placement1 a = gen::place_point(c.ctx, s, m, h3, along, 1.0, true);
-  const gen::Placement1 b = gen::place_point(c.ctx, s, m, h4, along, 1.0, true, true);
+  const gen::PlacedPoint a = gen::place_point(c.ctx, s, m, h3, along, 1.0, true);
+  const gen::PlacedPoint b = gen::place_point(c.ctx, s, m, h4, along, 1.0, true, true);
   EXPECT_EQ(a.p.x, b.p.x);
   EXPECT_EQ(a.p.y, b.p.y);
 }
@@ -164,9 +164,9 @@ double band_length(double lo, double x) {  // exact metric length of [0, x] alon
 // length crosses 1. Observed metric lengths of the step for the bands at 0.02 .. 0.08:
 //   8 samples (kSub = 4, 1fa6e6a):  10.9 (jumped), 0.26, 0.26, 1.49, 0.51, 10.9 (jumped), 0.75
 //   16 samples (kSub = 8):          0.14, 0.26, 0.38, 1.00, 3.84, 0.63, 0.75
-// Checked on a copy of advance.cc: 16 samples plus bisection, in order, of every piece longer
-// than 0.05 in the metric (as boundary.cc's measure_segment refines its pieces) passes both
-// band tests (sharp: 1.00-1.62; smooth: 1.000 +- 0.001).
+// Checked on a copy of placement.cc (then advance.cc): 16 samples plus bisection, in order, of
+// every piece longer than 0.05 in the metric (as boundary.cc's measure_segment refines its pieces)
+// passes both band tests (sharp: 1.00-1.62; smooth: 1.000 +- 0.001).
 TEST(Placement, ThinBandShortensTheStep) {
   const Vec2 s{0, 0.5};
   for (double lo : {0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08}) {
@@ -174,7 +174,7 @@ TEST(Placement, ThinBandShortensTheStep) {
     test::Ctx c(std::make_shared<test::FnField>(
         [lo](Vec2 p) { return Metric2::isotropic(p.x >= lo && p.x <= lo + 0.01 ? 0.001 : 0.1); }));
     LocateHint h;
-    const gen::Placement1 pl =
+    const gen::PlacedPoint pl =
         gen::place_point(c.ctx, s, c.field->at(s), h, {1, 0}, 1.0, /*aligned=*/true);
     const double len = band_length(lo, pl.p.x);
     RecordProperty("band_" + std::to_string(lo), std::to_string(len));
@@ -210,7 +210,7 @@ TEST(Placement, SmoothThinBandShortensTheStepToUnitLength) {
     test::Ctx c(std::make_shared<test::FnField>(
         [xc](Vec2 p) { return Metric2::isotropic(1 / smooth_inv_h(p.x, xc)); }));
     LocateHint h;
-    const gen::Placement1 pl = gen::place_point(c.ctx, s, c.field->at(s), h, {1, 0}, 1.0, true);
+    const gen::PlacedPoint pl = gen::place_point(c.ctx, s, c.field->at(s), h, {1, 0}, 1.0, true);
     EXPECT_TRUE(pl.shortened) << what;
     const double len = smooth_length(xc, pl.p.x);
     LocateHint h16;
@@ -234,7 +234,7 @@ TEST(Placement, VaryingMetricStepHasUnitLength) {
       [g](Vec2 p) { return Metric2::isotropic(0.05 * std::pow(g, p.x)); }));
   const Vec2 s{0, 0.5};
   LocateHint h;
-  const gen::Placement1 pl = gen::place_point(c.ctx, s, c.field->at(s), h, {1, 0}, 1.0, true);
+  const gen::PlacedPoint pl = gen::place_point(c.ctx, s, c.field->at(s), h, {1, 0}, 1.0, true);
   const double len = (1 - std::pow(g, -pl.p.x)) / (0.05 * std::log(g));
   RecordProperty("ramp_len", std::to_string(len));
   EXPECT_GT(pl.p.x, 0.05);  // longer than the size at the start
@@ -243,18 +243,12 @@ TEST(Placement, VaryingMetricStepHasUnitLength) {
   // not overshoot. Length of [a, 0.3] = (100^-a - 100^-0.3) / (0.05 ln 100).
   const Vec2 s2{0.3, 0.5};
   LocateHint h2;
-  const gen::Placement1 p2 = gen::place_point(c.ctx, s2, c.field->at(s2), h2, {-1, 0}, 1.0, true);
+  const gen::PlacedPoint p2 = gen::place_point(c.ctx, s2, c.field->at(s2), h2, {-1, 0}, 1.0, true);
   const double a = p2.p.x;
   const double len2 = (std::pow(g, -a) - std::pow(g, -0.3)) / (0.05 * std::log(g));
   RecordProperty("ramp_len_shrinking", std::to_string(len2));
   EXPECT_NEAR(len2, 1.0, 0.05);
 }
-
-}  // namespace
-}  // namespace amesh
-
-namespace amesh {
-namespace {
 
 TEST(Placement, GivenLogIsTheSamePlacement) {
   const auto f = [](Vec2 p) { return Metric2::from_sizes(0.04 + 0.1 * p.y, 0.008, 1.0 + p.x); };
@@ -263,8 +257,8 @@ TEST(Placement, GivenLogIsTheSamePlacement) {
     const Vec2 s{0.4, 0.45};
     const Metric2 ms = f(s);
     LocateHint h1, h2;
-    const gen::Placement1 a = gen::place_point(c1.ctx, s, ms, h1, n, 1.0, true);
-    const gen::Placement1 b = gen::place_point(c2.ctx, s, ms, ms.log(), h2, n, 1.0, true);
+    const gen::PlacedPoint a = gen::place_point(c1.ctx, s, ms, h1, n, 1.0, true);
+    const gen::PlacedPoint b = gen::place_point(c2.ctx, s, ms, ms.log(), h2, n, 1.0, true);
     EXPECT_EQ(a.p.x, b.p.x);
     EXPECT_EQ(a.p.y, b.p.y);
     EXPECT_EQ(a.dir.x, b.dir.x);
@@ -284,10 +278,10 @@ TEST(Placement, RepeatedPlacementIsTheSame) {
   }));
   const Vec2 s{0.3, 0.6};
   LocateHint h1, h2, h3;
-  const gen::Placement1 a =
+  const gen::PlacedPoint a =
       gen::place_point(c.ctx, s, c.field->at(s), h1, {0.6, 0.8}, 1.0, /*aligned=*/true);
   const int first = calls;
-  const gen::Placement1 b =
+  const gen::PlacedPoint b =
       gen::place_point(c.ctx, s, c.field->at(s), h2, {0.62, 0.78}, 1.0, /*aligned=*/true);
   ASSERT_EQ(a.dir.x, b.dir.x);
   ASSERT_EQ(a.dir.y, b.dir.y);
@@ -297,39 +291,10 @@ TEST(Placement, RepeatedPlacementIsTheSame) {
   EXPECT_EQ(calls - first, first);
   EXPECT_GT(first, 6 + 8);  // the direction iterations and the walk
   test::Ctx fresh(c.field);
-  const gen::Placement1 d =
+  const gen::PlacedPoint d =
       gen::place_point(fresh.ctx, s, c.field->at(s), h3, {0.6, 0.8}, 1.0, /*aligned=*/true);
   EXPECT_EQ(d.p.x, a.p.x);
   EXPECT_EQ(d.p.y, a.p.y);
-}
-
-}  // namespace
-}  // namespace amesh
-
-namespace amesh {
-namespace {
-
-// A triangle positive to the exact predicates but flat as a reader computes its area from the
-// doubles (b one rounding step off the diagonal a-c): flipped across its longest edge.
-TEST(FlipFlat, FlipsATriangleFlatToRounding) {
-  gen::Tri tri;
-  const Metric2 m = Metric2::isotropic(0.1);
-  const Index a = tri.add_vertex({0, 0}, m, {}, 0), d = tri.add_vertex({1, 0}, m, {}, 0);
-  const Index c = tri.add_vertex({1, 1}, m, {}, 0);
-  const Index b = tri.add_vertex({0.5, std::nextafter(0.5, 1.0)}, m, {}, 0);
-  const Index t0 = tri.add_triangle(a, d, c), t1 = tri.add_triangle(a, c, b);
-  tri.nbr[t0][1] = t1;  // across c-a (opposite d)
-  tri.nbr[t1][2] = t0;  // across a-c (opposite b)
-  ASSERT_GT(geometry::orient2d(tri.xy[a], tri.xy[c], tri.xy[b]), 0);
-  EXPECT_EQ(gen::flip_flat_triangles(tri, 4), 1);
-  for (Index t : {t0, t1}) {
-    const auto& v = tri.v[t];
-    const Vec2 p = tri.xy[v[0]], q = tri.xy[v[1]], r = tri.xy[v[2]];
-    EXPECT_GT((q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x), 0.4) << t;
-    EXPECT_GE(tri.vertex_index(t, b), 0);
-    EXPECT_GE(tri.vertex_index(t, d), 0);
-  }
-  EXPECT_EQ(gen::flip_flat_triangles(tri, 4), 0);  // nothing flat left
 }
 
 }  // namespace

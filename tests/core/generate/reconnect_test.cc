@@ -1,7 +1,6 @@
 // Local reconnection in the metric (gen::should_flip, reconnect_all, max_metric_angle;
 // DESIGN.md §2 step 7).
 #include "amesh/generate/reconnect.h"
-#include "amesh/generate/advance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -329,76 +328,6 @@ TEST(Reconnect, ReconnectAllSkipsOnlyWhatCannotFlip) {
       EXPECT_EQ(a.vt, b.vt);
     }
   }
-}
-
-// flip_long_edges as it was before its later sweeps scanned only the triangles with long
-// edges or changed: every sweep scans every triangle.
-int flip_long_edges_every_triangle(Tri& tri, gen::Context& ctx, int max_sweeps) {
-  const auto measured = [&](Index a, Index b) {
-    LocateHint h = tri.hint[a];
-    return edge_length(ctx.field(), tri.xy[a], tri.xy[b], h, 8);
-  };
-  int total = 0;
-  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
-    int flips = 0;
-    for (Index t = 0; t < tri.num_tri_slots(); ++t) {
-      if (!tri.alive[t]) continue;
-      for (int j = 0; j < 3; ++j) {
-        const Index u = tri.nbr[t][j];
-        if (u == kNone || tri.constrained(t, j)) continue;
-        const Index b = tri.v[t][gen::next3(j)], c = tri.v[t][gen::prev3(j)];
-        if (!gen::vertex_edge_longer(tri, b, c, gen::kFillSplit)) continue;
-        const double l = measured(b, c);
-        if (l <= gen::kFillSplit) continue;
-        const Index a = tri.v[t][j], d = tri.v[u][tri.nbr_index(u, t)];
-        if (!tri.flippable(t, j) || measured(a, d) >= l) continue;
-        tri.flip(t, j);
-        ++flips;
-        break;
-      }
-    }
-    total += flips;
-    if (flips == 0) break;
-  }
-  return total;
-}
-
-TEST(Reconnect, FlipLongEdgesLaterSweepsScanOnlyWhatCanFlip) {
-  // Sizes below the grid spacing in a rotating direction: many long edges, flips over several
-  // sweeps. The same flips in the same order as full scans, for any sweep limit.
-  const auto field = [](Vec2 p) {
-    return Metric2::from_sizes(0.06, 0.012, 2 * kPi * (p.x + 0.5 * p.y));
-  };
-  test::Ctx c(std::make_shared<test::FnField>(field));
-  int first = 0, most = 0;
-  for (const int sweeps : {1, 2, 3, 100}) {
-    SCOPED_TRACE(sweeps);
-    const Mesh mesh = fixtures::jittered_grid(24, 0.3, 9);
-    Tri a = test::grid_tri(mesh, field);
-    Tri b = a;
-    Tri m = a;
-    const int fa = gen::flip_long_edges(a, c.ctx, sweeps);
-    const int fb = flip_long_edges_every_triangle(b, c.ctx, sweeps);
-    EXPECT_EQ(fa, fb);
-    EXPECT_EQ(a.v, b.v);
-    EXPECT_EQ(a.nbr, b.nbr);
-    EXPECT_EQ(gen::check_tri(a), "");
-    // With the lengths remembered across two calls (the second finds nothing left to flip,
-    // as a second full scan would): the same flips.
-    gen::EdgeLengthMemo memo;
-    const int fm = gen::flip_long_edges(m, c.ctx, sweeps, &memo);
-    EXPECT_EQ(fm, fa);
-    EXPECT_EQ(m.v, a.v);
-    EXPECT_EQ(m.nbr, a.nbr);
-    Tri again = m;
-    EXPECT_EQ(gen::flip_long_edges(m, c.ctx, sweeps, &memo),
-              gen::flip_long_edges(again, c.ctx, sweeps));
-    EXPECT_EQ(m.v, again.v);
-    if (sweeps == 1) first = fa;
-    most = std::max(most, fa);
-  }
-  EXPECT_GT(first, 20);
-  EXPECT_GT(most, first);  // later sweeps flip too
 }
 
 TEST(Reconnect, ReconnectFromRespectsItsBudget) {

@@ -1,5 +1,5 @@
-// Vertex removal (gen::Tri::remove_vertex) and the scaffold that keeps the front's insertions
-// local (gen::insert_scaffold / remove_scaffold, and adapt() from 10k vertices on).
+// The scaffold that keeps the front's insertions local (gen::insert_scaffold / remove_scaffold,
+// and adapt() from 10k vertices on).
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -9,10 +9,11 @@
 #include <gtest/gtest.h>
 
 #include "amesh/generate/adapt.h"
-#include "amesh/generate/advance.h"
 #include "amesh/generate/boundary.h"
+#include "amesh/generate/front.h"
 #include "amesh/generate/initial.h"
 #include "amesh/generate/reconnect.h"
+#include "amesh/generate/scaffold.h"
 #include "amesh/generate/triangulation.h"
 #include "amesh/mesh/mesh.h"
 #include "amesh/metric/analytic_field.h"
@@ -23,132 +24,10 @@ namespace {
 
 using gen::Tri;
 
-Index live_triangles(const Tri& t) {
-  Index n = 0;
-  for (Index i = 0; i < t.num_tri_slots(); ++i) n += t.alive[i] ? 1 : 0;
-  return n;
-}
-
 bool referenced(const Tri& t, Index x) {
   for (Index i = 0; i < t.num_tri_slots(); ++i)
     if (t.alive[i] && t.vertex_index(i, x) >= 0) return true;
   return false;
-}
-
-// Inserts p (strictly inside some triangle or on an interior edge) by a walk from triangle 0's
-// first live successor, then restores the local Delaunay property. Returns the vertex.
-Index insert(Tri& t, Vec2 p) {
-  Index start = 0;
-  while (!t.alive[start]) ++start;
-  const gen::WalkResult w = t.walk(start, p);
-  if (w.kind != gen::WalkResult::kInside && w.kind != gen::WalkResult::kOnEdge) return kNone;
-  if (w.kind == gen::WalkResult::kOnEdge && t.constrained(w.tri, w.local)) return kNone;
-  const Index x = t.add_vertex(p, Metric2(), {}, 0);
-  std::vector<std::pair<Index, int>> stack;
-  t.split_at(w, x, stack);
-  gen::reconnect_from(t, stack, 1 << 20);
-  return x;
-}
-
-// The unit square as two triangles with constrained sides (refs 1..4).
-Tri unit_square_tri() {
-  Tri t;
-  t.add_vertex({0, 0}, Metric2(), {}, gen::kVBoundary | gen::kVCorner);
-  t.add_vertex({1, 0}, Metric2(), {}, gen::kVBoundary | gen::kVCorner);
-  t.add_vertex({1, 1}, Metric2(), {}, gen::kVBoundary | gen::kVCorner);
-  t.add_vertex({0, 1}, Metric2(), {}, gen::kVBoundary | gen::kVCorner);
-  const Index a = t.add_triangle(0, 1, 2), b = t.add_triangle(0, 2, 3);
-  // a = (0, 1, 2): edge 0 (1, 2) side 2, edge 1 (2, 0) diagonal, edge 2 (0, 1) side 1.
-  t.nbr[a][1] = b;
-  t.ref[a][0] = 2;
-  t.ref[a][2] = 1;
-  // b = (0, 2, 3): edge 0 (2, 3) side 3, edge 1 (3, 0) side 4, edge 2 (0, 2) diagonal.
-  t.nbr[b][2] = a;
-  t.ref[b][0] = 3;
-  t.ref[b][1] = 4;
-  return t;
-}
-
-TEST(RemoveVertex, OnBothDiagonalsOfItsLinkTheFourTrianglesBecomeTwo) {
-  // The centre of the square: every edge at it has the centre on the quad's other diagonal, so
-  // no flip is possible; the four triangles become two on a diagonal.
-  Tri t = unit_square_tri();
-  const Index x = insert(t, {0.5, 0.5});
-  ASSERT_NE(x, kNone);
-  ASSERT_EQ(live_triangles(t), 4);
-  std::vector<Index> changed;
-  ASSERT_TRUE(t.remove_vertex(x, changed));
-  EXPECT_EQ(gen::check_tri(t), "");
-  EXPECT_EQ(live_triangles(t), 2);
-  EXPECT_FALSE(referenced(t, x));
-  EXPECT_EQ(t.vt[x], kNone);
-  EXPECT_TRUE(t.vflag[x] & gen::kVBox);
-  // The sides keep their refs.
-  int sides = 0;
-  for (Index i = 0; i < t.num_tri_slots(); ++i)
-    for (int j = 0; j < 3; ++j)
-      if (t.alive[i] && t.constrained(i, j)) ++sides;
-  EXPECT_EQ(sides, 4);
-  t.compact();
-  EXPECT_EQ(t.num_vertices(), 4);
-  EXPECT_EQ(gen::check_tri(t), "");
-}
-
-TEST(RemoveVertex, BoundaryVerticesAreRefused) {
-  Tri t = unit_square_tri();
-  std::vector<Index> changed;
-  EXPECT_FALSE(t.remove_vertex(0, changed));
-  EXPECT_EQ(gen::check_tri(t), "");
-  EXPECT_EQ(live_triangles(t), 2);
-}
-
-// Random points and points of a grid (collinear rows and columns, points on the diagonals of
-// their links), removed in random order down to the square's two triangles: the triangulation
-// stays valid after every removal, each removal takes two triangles away, and no live triangle
-// keeps the removed vertex.
-TEST(RemoveVertex, EveryInteriorVertexCanBeRemovedInAnyOrder) {
-  for (int seed = 0; seed < 12; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    std::mt19937 rng(static_cast<unsigned>(seed));
-    std::uniform_real_distribution<double> u(0.01, 0.99);
-    Tri t = unit_square_tri();
-    std::vector<Index> inner;
-    if (seed % 2 == 0) {
-      for (int i = 1; i < 10; ++i)
-        for (int j = 1; j < 10; ++j) {
-          const Index x = insert(t, {i / 10.0, j / 10.0});
-          if (x != kNone) inner.push_back(x);
-        }
-    }
-    for (int k = 0; k < 150; ++k) {
-      const Index x = insert(t, {u(rng), u(rng)});
-      if (x != kNone) inner.push_back(x);
-    }
-    ASSERT_EQ(gen::check_tri(t), "");
-    ASSERT_EQ(live_triangles(t), 2 + 2 * static_cast<Index>(inner.size()));
-    std::shuffle(inner.begin(), inner.end(), rng);
-    Index left = static_cast<Index>(inner.size());
-    for (Index x : inner) {
-      std::vector<Index> changed;
-      ASSERT_TRUE(t.remove_vertex(x, changed)) << "vertex " << x;
-      --left;
-      ASSERT_EQ(gen::check_tri(t), "") << "after removing " << x;
-      ASSERT_EQ(live_triangles(t), 2 + 2 * left);
-      ASSERT_FALSE(referenced(t, x));
-      ASSERT_FALSE(changed.empty());
-      for (Index c : changed) ASSERT_LT(c, t.num_tri_slots());
-      // Delaunay again around the hole (what the scaffold's removal does).
-      std::vector<std::pair<Index, int>> stack;
-      for (Index c : changed)
-        if (t.alive[c])
-          for (int j = 0; j < 3; ++j) stack.push_back({c, j});
-      gen::reconnect_from(t, stack, 1 << 20);
-      ASSERT_EQ(gen::check_tri(t), "");
-    }
-    t.compact();
-    EXPECT_EQ(t.num_vertices(), 4);
-    EXPECT_EQ(live_triangles(t), 2);
-  }
 }
 
 // The front on a fine uniform metric, from the boundary alone and with a scaffold (the interior

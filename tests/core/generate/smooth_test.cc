@@ -11,7 +11,6 @@
 
 #include <gtest/gtest.h>
 
-#include "amesh/generate/advance.h"
 #include "amesh/geometry/predicates.h"
 #include "fixtures/fixtures.h"
 #include "gen_test_util.h"
