@@ -458,7 +458,7 @@ void register_adapt(CLI::App& app, Context& ctx) {
   sub->add_option("--gradation", o->gradation, "metric gradation (> 1; 0 = off)");
   sub->add_option("--equilateral-below", o->equilateral_below,
                   "advancing-point: equilateral triangles where the metric's anisotropy is below "
-                  "this (0 = off, right triangles everywhere)");
+                  "this (default 2; 0 = off, right triangles everywhere; --quads: off)");
   sub->add_option("--hmin", o->hmin, "clip metric sizes from below");
   sub->add_option("--hmax", o->hmax, "clip metric sizes from above");
   sub->add_option("--max-vertices", o->max_vertices, "output vertex cap (0 = the server's)");

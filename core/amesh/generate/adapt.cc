@@ -313,6 +313,12 @@ Status generate(const AdaptInput& input, const AdaptOptions& options, gen::Conte
     AMESH_RETURN_IF_ERROR(gen::smooth(tri, ctx));
     gen::reconnect_all(tri, 8, poll);
     clock.lap("smooth");
+  } else if (options.equilateral_below > 1.0) {
+    // The equilateral zones follow no direction: smoothing them costs no alignment.
+    ctx.progress("smooth", 0.0, tri.num_vertices());
+    AMESH_RETURN_IF_ERROR(gen::smooth(tri, ctx, 2, options.equilateral_below));
+    gen::reconnect_all(tri, 8, poll);
+    clock.lap("smooth");
   }
   if (ctx.cancelled(1)) return cancelled("cancelled");
   if (stats.scaffold_inserted > 0) tri.compact();
@@ -395,10 +401,13 @@ Expected<AdaptResult> adapt(const AdaptInput& input, const AdaptOptions& options
 
 namespace {
 
-Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOptions& options,
+Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOptions& requested,
                                       const ProgressFn& progress, const CancelFn& cancel) {
   if (!input.metric) return invalid_argument("no metric field given");
-  AMESH_RETURN_IF_ERROR(validate_options(options));
+  AMESH_RETURN_IF_ERROR(validate_options(requested));
+  AdaptOptions options = requested;
+  // Quads are merged from right-triangle pairs: a quad-dominant mesh has them everywhere.
+  if (options.quad_dominant) options.equilateral_below = 0.0;
   AMESH_RETURN_IF_ERROR(input.domain.validate());
   AdaptResult result;
   StageClock clock(result.timings);

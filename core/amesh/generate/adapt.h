@@ -60,8 +60,10 @@ struct AdaptOptions {
   // Advancing-point only: where the metric's anisotropy (h_max / h_min) is below this at both
   // ends of a front edge, the edge places one point at metric height sqrt(3)/2 from its midpoint
   // (equilateral triangles) instead of one from each end (right triangles). Where no direction
-  // is preferred the right triangle's hypotenuse only costs interpolation error. 0 = off.
-  double equilateral_below = 0.0;
+  // is preferred the right triangle's hypotenuse only costs interpolation error (docs/metric.md:
+  // up to 1.6x the L2 error where |H| is isotropic). Without `smoothing`, the vertices whose
+  // ring is below it are smoothed (they follow no direction). 0 = off; quad_dominant: off.
+  double equilateral_below = 2.0;
   // Fill AdaptResult::report. The report measures every edge as evaluate.py does (8-point
   // Gauss); edges it finds longer than 2 (across a zone finer than the generator's own
   // measures sample) are split then and the mesh reported again. Without the report that last

@@ -21,9 +21,20 @@ double quality(const Tri& tri, Index t) {
   return s > 0 ? 4.0 * std::sqrt(3.0) * area / s : 0.0;
 }
 
+// Whether x and every neighbour across its ring have anisotropy below `limit`.
+bool ring_below(const Tri& tri, Index x, const std::vector<Index>& ring, double limit) {
+  if (!std::isfinite(limit)) return true;
+  if (!(tri.met[x].anisotropy() < limit)) return false;
+  for (Index t : ring) {
+    const Index y = tri.v[t][next3(tri.vertex_index(t, x))];
+    if (!(tri.met[y].anisotropy() < limit)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-Status smooth(Tri& tri, Context& ctx, int passes) {
+Status smooth(Tri& tri, Context& ctx, int passes, double below_anisotropy) {
   std::vector<Index> ring;
   std::vector<double> moved_q;
   const Index nv = tri.num_vertices();
@@ -39,6 +50,7 @@ Status smooth(Tri& tri, Context& ctx, int passes) {
       ring.clear();
       tri.ring(x, ring);
       if (ring.size() < 3) continue;
+      if (!ring_below(tri, x, ring, below_anisotropy)) continue;
       // Ideal position seen from each neighbour: at unit metric length along the current edge.
       Vec2 target{0, 0};
       double wsum = 0;

@@ -5,11 +5,16 @@
 // metric quality of its ball does not decrease.
 #pragma once
 
+#include <limits>
+
 #include "amesh/generate/context.h"
 #include "amesh/generate/triangulation.h"
 
 namespace amesh::gen {
 
-Status smooth(Tri& tri, Context& ctx, int passes = 2);
+// Only vertices whose ring (the vertex and its neighbours) has anisotropy below
+// `below_anisotropy` move (infinity: every interior vertex).
+Status smooth(Tri& tri, Context& ctx, int passes = 2,
+              double below_anisotropy = std::numeric_limits<double>::infinity());
 
 }  // namespace amesh::gen

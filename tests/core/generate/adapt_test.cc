@@ -262,6 +262,7 @@ TEST(Adapt, EquilateralBelowMakesIsotropicZonesEquilateral) {
   // there places one point from its midpoint: mean edge near 1, few right angles.
   auto f = analytic("isotropic_ramp", {{"h0", 0.02}, {"growth", 5}});
   AdaptOptions right, equilateral;
+  right.equilateral_below = 0.0;
   equilateral.equilateral_below = 1.5;
   auto r = adapt({l_shape(), f}, right);
   auto e = adapt({l_shape(), f}, equilateral);
@@ -290,10 +291,39 @@ TEST(Adapt, EquilateralBelowMakesIsotropicZonesEquilateral) {
   AdaptOptions chi_eq;
   chi_eq.equilateral_below = 1.5;
   auto chi = analytic("chi", {});
-  auto c0 = adapt({Domain::unit_square(), chi}, AdaptOptions{});
+  auto c0 = adapt({Domain::unit_square(), chi}, right);
   auto c1 = adapt({Domain::unit_square(), chi}, chi_eq);
   ASSERT_TRUE(c0 && c1);
   EXPECT_NEAR(c1->report.alignment.pct_within_10deg, c0->report.alignment.pct_within_10deg, 3.0);
+}
+
+// By default (equilateral_below 2, no smoothing) the vertices of the isotropic zones are
+// smoothed and no other: a metric anisotropic everywhere gives the right-triangle mesh byte for
+// byte, an isotropic one fewer poor triangles than the unsmoothed equilateral fronts.
+TEST(Adapt, EquilateralZonesAreSmoothedAndNothingElse) {
+  AdaptOptions off;
+  off.equilateral_below = 0.0;
+  auto aniso = std::make_shared<test::FnField>([](Vec2 p) {
+    const double hx = 0.02 + 0.05 * p.x, hy = 0.006 + 0.004 * p.y;  // anisotropy >= 2.33
+    return Metric2::from_sym(Sym2{1 / (hx * hx), 0.0, 1 / (hy * hy)});
+  });
+  auto a0 = adapt({Domain::unit_square(), aniso}, off);
+  auto a1 = adapt({Domain::unit_square(), aniso});
+  ASSERT_TRUE(a0 && a1);
+  EXPECT_EQ(a0->mesh.xy, a1->mesh.xy);
+  EXPECT_EQ(a0->mesh.tri, a1->mesh.tri);
+  auto iso = analytic("isotropic_ramp", {{"h0", 0.02}, {"growth", 5}});
+  auto i1 = adapt({l_shape(), iso});
+  ASSERT_TRUE(i1);
+  EXPECT_TRUE(i1->report.validity.ok);
+  RecordProperty("default_q_mean", std::to_string(i1->report.quality.mean));
+  RecordProperty("default_pct_gt120", std::to_string(i1->report.angles.pct_gt120));
+  RecordProperty("default_q_lt08", std::to_string(i1->report.quality.pct_lt_08));
+  RecordProperty("default_q_min", std::to_string(i1->report.quality.min));
+  // Observed: 1.8% of the triangles below metric quality 0.8 (3.5% unsmoothed), mean 0.971.
+  EXPECT_LT(i1->report.quality.pct_lt_08, 2.5);
+  EXPECT_GT(i1->report.quality.mean, 0.95);
+  EXPECT_LT(i1->report.angles.pct_gt120, 1.0);
 }
 
 TEST(Adapt, LShapeRamp) {
@@ -911,8 +941,11 @@ TEST(Adapt, AcuteWedges) {
 // near 180 degrees: 2.2% of the angles above 120. With the finest steps first one front
 // crosses the layer and the others meet it where elements are coarse. Observed: 360 vertices,
 // 0.21% above 120.
+// Right triangles everywhere (equilateral_below off): the vertex bound is for their packing.
 TEST(Adapt, FinestFrontsFirstLeaveNoSeamInALayer) {
-  auto r = adapt({Domain::unit_square(), analytic("diag")});
+  AdaptOptions right;
+  right.equilateral_below = 0.0;
+  auto r = adapt({Domain::unit_square(), analytic("diag")}, right);
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
   EXPECT_TRUE(r->report.validity.ok);
   EXPECT_LE(r->report.angles.pct_gt120, 1.0);
@@ -924,8 +957,11 @@ TEST(Adapt, FinestFrontsFirstLeaveNoSeamInALayer) {
 // the core first stopped just past it (its steps grow there) and the other came all the way to
 // the core: they met in it with their columns staggered, 4.7% of the angles above 120 degrees.
 // A front edge is now queued no coarser than 3 octaves above the generation that made it, and
-// the first front carries on out of the core. Observed: 2.4%, 1.5% above 160 (3.3% before).
+// the first front carries on out of the core. Observed: 2.4%, 1.5% above 160 (3.3% before), with
+// right triangles everywhere; with the equilateral zones (the default) docs/metric.md has it.
 TEST(Adapt, FrontsMeetOutsideAShocksCore) {
+  AdaptOptions right;
+  right.equilateral_below = 0.0;
   auto f = std::make_shared<test::FnField>([](Vec2 p) {
     const Vec2 n = normalized(Vec2{-0.4, 1.0});
     const double dd = p.y - 0.3 - 0.4 * p.x;
@@ -935,7 +971,7 @@ TEST(Adapt, FrontsMeetOutsideAShocksCore) {
     return Metric2::from_sym(Sym2{a * n.x * n.x + b * t.x * t.x, a * n.x * n.y + b * t.x * t.y,
                                   a * n.y * n.y + b * t.y * t.y});
   });
-  auto r = adapt({Domain::unit_square(), f});
+  auto r = adapt({Domain::unit_square(), f}, right);
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
   EXPECT_TRUE(r->report.validity.ok);
   ::testing::Test::RecordProperty("shock_pct_gt120", std::to_string(r->report.angles.pct_gt120));
@@ -1061,8 +1097,12 @@ TEST(Adapt, NoNearDuplicateVertices) {
 // together used to be decided by which came first, i.e. by the vertex numbering, which a mirror
 // reverses: 32% of the vertices had their mirror image in the mesh. Merged into their midpoint,
 // 98% do (within 1e-9; the rest differ where three candidates met).
+// The right-triangle fronts (equilateral_below off: an equilateral zone's smoothing visits the
+// vertices in index order, which is not symmetric).
 TEST(Adapt, CrossIsMirrorSymmetric) {
-  auto r = adapt({Domain::unit_square(), analytic("cross")});
+  AdaptOptions right;
+  right.equilateral_below = 0.0;
+  auto r = adapt({Domain::unit_square(), analytic("cross")}, right);
   ASSERT_TRUE(r.has_value()) << r.status().to_string();
   const auto& xy = r->mesh.xy;
   for (int axis = 0; axis < 2; ++axis) {
@@ -1431,8 +1471,11 @@ TEST(Adapt, QuadDominantCross) {
           << "quad " << i << " not strictly convex at corner " << k;
     }
   }
-  // Merging only pairs triangles: same vertices as the triangle run, 2 quads + tris = its tris.
-  auto t = adapt({d, f});
+  // Merging only pairs triangles: same vertices as the triangle run with right triangles
+  // everywhere (quad_dominant turns equilateral_below off), 2 quads + tris = its tris.
+  AdaptOptions right;
+  right.equilateral_below = 0.0;
+  auto t = adapt({d, f}, right);
   ASSERT_TRUE(t.has_value());
   EXPECT_EQ(t->mesh.xy, m.xy);
   EXPECT_EQ(t->mesh.num_triangles(), m.num_triangles() + 2 * m.num_quads());
