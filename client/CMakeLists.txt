@@ -7,6 +7,7 @@ add_library(amesh_client
   src/client.cc
   src/connection.cc
   src/error.cc
+  src/geometry_text.cc
   src/loop.cc
   src/stream.cc)
 add_library(amesh::client ALIAS amesh_client)

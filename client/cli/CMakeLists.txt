@@ -31,7 +31,7 @@ if(AMESH_BUILD_TESTS AND EXISTS /usr/bin/python3)
   set(_script ${PROJECT_SOURCE_DIR}/tests/client/cli/cli_e2e.py)
   foreach(_case help usage_errors stats_table stats_json stats_background stats_picture
           convert_roundtrip convert_fields missing_file malformed_file unknown_case bad_metric
-          stats_matches_evaluator)
+          stats_matches_evaluator adapt_geometry)
     add_test(NAME cli.${_case}
       COMMAND /usr/bin/python3 ${_script} --amesh $<TARGET_FILE:amesh>
               --shared ${PROJECT_SOURCE_DIR}/../shared ${_case})

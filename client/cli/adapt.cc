@@ -12,6 +12,9 @@
 // metric of a scalar field: --field-name, --norm, --complexity, --field-hmin/--field-hmax).
 // Fields of --field named by --transfer (or all, --transfer-all) are interpolated onto the new
 // mesh and written beside it (OUT.sol; .msh/.vtu also carry them).
+// Geometry: --geometry FILE (segments, arcs, circles, splines; docs/geometry.md) is the domain's
+// true boundary, sent with the request: new boundary points go on its curves (--hausd bounds
+// the chords' distance to them); --reconstruct rebuilds curves from --mesh's boundary instead.
 // Outputs: -o by extension (.mesh .meshb .msh .vtu), --stats (JSON report), --picture (SVG),
 // the report on stdout (a table, or one JSON object with --json), a progress bar on stderr when
 // it is a terminal. Exit codes: see commands.h (2: rejected input, 3: server / meshing failure,
@@ -29,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "amesh/client/connection.h"
+#include "amesh/client/geometry_text.h"
 #include "amesh/io/io.h"
 #include "amesh/metric/analytic_field.h"
 #include "amesh/metric/interpolation.h"
@@ -64,6 +68,10 @@ struct AdaptCliOptions {
   std::string interpolation;                // "" = the server's default
   std::optional<double> sample_gradation;   // unset = the server's default
   std::optional<double> equilateral_below;  // unset = the generator's default
+  // Geometry (docs/geometry.md).
+  std::string geometry;
+  std::optional<double> hausd, ridge_angle;
+  bool reconstruct = false;
   // Outputs.
   std::string out, stats, picture, request_id;
   bool json = false, quiet = false;
@@ -188,6 +196,17 @@ Expected<Built> build_job(const AdaptCliOptions& o) {
   opt->set_hmax(o.hmax);
   opt->set_max_vertices(o.max_vertices);
   opt->set_corner_angle_deg(o.corner_angle);
+  if (o.hausd) opt->set_hausd(*o.hausd);
+  opt->set_reconstruct(o.reconstruct);
+  if (o.ridge_angle) opt->set_ridge_angle_deg(*o.ridge_angle);
+  if (!o.geometry.empty()) {
+    auto g = client::read_geometry_file(o.geometry);
+    if (!g) {
+      return g.error().code == grpc::StatusCode::NOT_FOUND ? not_found(g.error().message)
+                                                           : parse_error(g.error().message);
+    }
+    *job.header.mutable_geometry() = std::move(*g);
+  }
   if (o.chunk_kb > 0) {
     job.header.set_output_chunk_bytes(static_cast<std::uint32_t>(o.chunk_kb) * 1024u);
     job.upload_chunk_bytes = static_cast<std::size_t>(o.chunk_kb) * 1024u;
@@ -465,6 +484,22 @@ void register_adapt(CLI::App& app, Context& ctx) {
   sub->add_option("--corner-angle", o->corner_angle,
                   "boundary turns sharper than this (degrees) "
                   "are corners (0 = 30)");
+  // Geometry.
+  auto* geom = sub->add_option("--geometry", o->geometry,
+                               "the domain's true boundary: segments, arcs, circles, splines "
+                               "(text format of docs/geometry.md); new boundary points go on "
+                               "its curves");
+  sub->add_option("--hausd", o->hausd,
+                  "curves only: largest distance of a boundary edge from its curve (< 0 or "
+                  "unset: 0.01 x the domain's diagonal; 0 = off)");
+  sub->add_flag("--reconstruct", o->reconstruct,
+                "without --geometry: rebuild curves from the boundary of --mesh (cubic splines "
+                "between ridges) and put new boundary points on them")
+      ->excludes(geom);
+  sub->add_option("--ridge-angle", o->ridge_angle,
+                  "--reconstruct: boundary turns sharper than this (degrees) are ridges "
+                  "(default 45)")
+      ->check(CLI::Range(0.0, 180.0));
   // Outputs.
   sub->add_option("-o,--out", o->out, "output mesh (.mesh .meshb .msh .vtu)");
   sub->add_option("--stats", o->stats, "write the quality report (JSON)");

@@ -69,6 +69,7 @@ Result<Job> make_adapt_job(const MeshData& mesh, const std::vector<Field>& field
   fm->set_field(metric_field);
   fm->set_complexity(complexity);
   *job.header.mutable_options() = options.adapt;
+  if (options.geometry.loops_size() > 0) *job.header.mutable_geometry() = options.geometry;
   for (const std::string& t : options.transfer_fields) job.header.add_transfer_fields(t);
   job.header.set_request_id(options.request_id_prefix + "-" + std::to_string(k));
   return job;

@@ -192,6 +192,59 @@ grpc::Status transfer_fields(const Mesh& sent, const Upload& up, const CancelFn&
 
 }  // namespace
 
+grpc::Status to_core_domain(const v1::Geometry& g, Domain* out) {
+  std::vector<std::vector<geometry::Curve>> loops(static_cast<std::size_t>(g.loops_size()));
+  for (int li = 0; li < g.loops_size(); ++li) {
+    const v1::GeometryLoop& l = g.loops(li);
+    const std::string lpath = fmt::format("header.geometry.loops[{}]", li);
+    if (l.curves_size() == 0) return bad_request(lpath + ".curves", "a loop needs curves");
+    for (int ci = 0; ci < l.curves_size(); ++ci) {
+      const v1::GeometryCurve& c = l.curves(ci);
+      const std::string path = fmt::format("{}.curves[{}]", lpath, ci);
+      geometry::Curve curve;
+      switch (c.shape_case()) {
+        case v1::GeometryCurve::kSegment: {
+          const auto& s = c.segment();
+          curve = geometry::Curve::segment({s.x0(), s.y0()}, {s.x1(), s.y1()}, c.ref());
+          AMESH_GRPC_RETURN_IF_ERROR(to_grpc(curve.validate(), path + ".segment"));
+          break;
+        }
+        case v1::GeometryCurve::kArc: {
+          const auto& a = c.arc();
+          curve = geometry::Curve::arc({a.cx(), a.cy()}, a.radius(), a.start(), a.sweep(), c.ref());
+          AMESH_GRPC_RETURN_IF_ERROR(to_grpc(curve.validate(), path + ".arc"));
+          break;
+        }
+        case v1::GeometryCurve::kSpline: {
+          const auto& s = c.spline();
+          if (s.xy_size() % 2 != 0)
+            return bad_request(path + ".spline.xy",
+                               fmt::format("{} values (x y pairs expected)", s.xy_size()));
+          std::vector<Vec2> pts(static_cast<std::size_t>(s.xy_size() / 2));
+          for (std::size_t i = 0; i < pts.size(); ++i)
+            pts[i] = {s.xy(static_cast<int>(2 * i)), s.xy(static_cast<int>(2 * i + 1))};
+          const geometry::SplineParam param =
+              s.parametrization() == v1::SPLINE_PARAMETRIZATION_CHORD_LENGTH
+                  ? geometry::SplineParam::kChordLength
+                  : geometry::SplineParam::kCentripetal;
+          auto sp = geometry::Curve::spline(std::move(pts), s.closed(), param, c.ref());
+          if (!sp) return to_grpc(sp.status(), path + ".spline");
+          curve = std::move(*sp);
+          break;
+        }
+        default:
+          return bad_request(path, "no shape (segment, arc or spline)");
+      }
+      loops[static_cast<std::size_t>(li)].push_back(std::move(curve));
+    }
+  }
+  auto d = Domain::from_curves(std::move(loops));
+  if (!d) return to_grpc(d.status(), "header.geometry");
+  AMESH_GRPC_RETURN_IF_ERROR(to_grpc(d->validate(), "header.geometry"));
+  *out = std::move(*d);
+  return grpc::Status::OK;
+}
+
 AdaptOptions to_core_options(const v1::AdaptOptions& o, const Limits& limits) {
   AdaptOptions a;
   a.placement = o.placement() == v1::PLACEMENT_ADVANCING_FRONT ? Placement::kAdvancingFront
@@ -210,6 +263,9 @@ AdaptOptions to_core_options(const v1::AdaptOptions& o, const Limits& limits) {
   a.compute_report = !o.skip_report();
   a.bend_limit = o.has_bend_limit() ? o.bend_limit() : AdaptOptions{}.bend_limit;
   if (o.has_equilateral_below()) a.equilateral_below = o.equilateral_below();
+  if (o.has_hausd()) a.hausd = o.hausd();
+  a.reconstruct = o.reconstruct();
+  if (o.has_ridge_angle_deg()) a.ridge_angle_deg = o.ridge_angle_deg();
   return a;
 }
 
@@ -223,16 +279,20 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
 
   const auto t_prepare = Clock::now();
   Mesh mesh = to_core_mesh(up);
-  if (mesh.edge.empty() && mesh.tri.empty())
-    return bad_request("boundary_edges",
-                       "no boundary: send boundary edges (a PSLG) or triangles (whose free edges "
-                       "are the boundary)");
-  Expected<Domain> domain = Domain::from_mesh_boundary(mesh);
-  if (!domain) return to_grpc(domain.status(), "boundary_edges");
-  AMESH_GRPC_RETURN_IF_ERROR(to_grpc(domain->validate(), "boundary_edges"));
-
   AdaptInput input;
-  input.domain = std::move(*domain);
+  if (header.geometry().loops_size() > 0) {
+    // The geometry is the domain; the sent mesh only carries the metric and the fields.
+    AMESH_GRPC_RETURN_IF_ERROR(to_core_domain(header.geometry(), &input.domain));
+  } else {
+    if (mesh.edge.empty() && mesh.tri.empty())
+      return bad_request("boundary_edges",
+                         "no boundary: send boundary edges (a PSLG), triangles (whose free edges "
+                         "are the boundary) or a geometry");
+    Expected<Domain> domain = Domain::from_mesh_boundary(mesh);
+    if (!domain) return to_grpc(domain.status(), "boundary_edges");
+    AMESH_GRPC_RETURN_IF_ERROR(to_grpc(domain->validate(), "boundary_edges"));
+    input.domain = std::move(*domain);
+  }
   std::shared_ptr<const BackgroundField> background;
   const v1::MetricSource& ms = header.metric();
   if (ms.has_analytic()) {

@@ -247,6 +247,13 @@ grpc::Status UploadAssembler::add_header(const v1::AdaptHeader& h) {
     return bad_request(
         "header.options.equilateral_below",
         fmt::format("{} (must be 0 = off, or an anisotropy ratio)", o.equilateral_below()));
+  if (o.has_hausd() && !std::isfinite(o.hausd()))
+    return bad_request("header.options.hausd",
+                       fmt::format("{} (must be finite: < 0 automatic, 0 off)", o.hausd()));
+  if (o.has_ridge_angle_deg() &&
+      (!std::isfinite(o.ridge_angle_deg()) || o.ridge_angle_deg() < 0 || o.ridge_angle_deg() > 180))
+    return bad_request("header.options.ridge_angle_deg",
+                       fmt::format("{} (must be in [0, 180])", o.ridge_angle_deg()));
   if (h.request_id().size() > 128)
     return bad_request("header.request_id", "longer than 128 characters");
   for (char c : h.request_id())

@@ -36,3 +36,9 @@ add_test(NAME bench_smoke
          COMMAND sh -c "test \"$AMESH_BENCH_TESTS\" = 1 || { echo 'bench_smoke: set AMESH_BENCH_TESTS=1 to run'; exit 77; }; \"$0\" --case diag --source bg --placement ap --aligned 1 --bamg-ratio 0 --out \"$1\" && \"$0\" --growth --growth-case diag --growth-divs 2 --growth-source exact --growth-bamg amesh"
                  $<TARGET_FILE:amesh_bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke_out)
 set_tests_properties(bench_smoke PROPERTIES LABELS bench SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# geometry_bench: the curved-wall tables of docs/geometry.md (hole loop beside mmg2d, NACA 0012
+# layer, cylinder layer against the circle and a 4000-gon).
+add_executable(geometry_bench geometry_bench.cc)
+target_link_libraries(geometry_bench PRIVATE amesh::core CLI11::CLI11)
+amesh_warnings(geometry_bench)

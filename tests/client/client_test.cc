@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "amesh/client/connection.h"
+#include "amesh/client/geometry_text.h"
+#include "amesh/client/loop.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
 
@@ -299,6 +301,84 @@ TEST(Client, UnreachableServerIsUnavailable) {
   EXPECT_EQ(r.error().code, grpc::StatusCode::UNAVAILABLE) << r.error().to_string();
   auto h = c.health("", std::chrono::system_clock::now() + 2s);
   ASSERT_FALSE(h);
+}
+
+TEST(GeometryText, ParsesEveryStatement) {
+  auto g = parse_geometry(
+      "point a 0 0   # corners\n"
+      "point b 2 0\npoint c 2 1\npoint d 0 1\npoint m 1 1.5\n"
+      "point p 0.5 0.4\npoint q 0.7 0.6\npoint r 0.6 0.7\n"
+      "\n"
+      "segment a b 1\nsegment b c 2\narc c m d 3\nsegment d a 4\n"
+      "circle 1.5 0.5 0.2 5\n"
+      "spline p q r p 6\n",
+      "x.geom");
+  ASSERT_TRUE(g.has_value()) << g.error().to_string();
+  ASSERT_EQ(g->loops_size(), 3);
+  ASSERT_EQ(g->loops(0).curves_size(), 4);
+  const v1::GeometryCurve::Arc& arc = g->loops(0).curves(2).arc();
+  EXPECT_EQ(g->loops(0).curves(2).ref(), 3);
+  // The circle through (2, 1), (1, 1.5), (0, 1): centre (1, 0.25), radius 1.25, counter-clockwise.
+  EXPECT_NEAR(arc.cx(), 1.0, 1e-15);
+  EXPECT_NEAR(arc.cy(), 0.25, 1e-15);
+  EXPECT_NEAR(arc.radius(), 1.25, 1e-15);
+  EXPECT_GT(arc.sweep(), 0);
+  EXPECT_NEAR(arc.cx() + arc.radius() * std::cos(arc.start() + arc.sweep()), 0.0, 1e-15);
+  EXPECT_EQ(g->loops(1).curves(0).arc().radius(), 0.2);
+  const v1::GeometryCurve::Spline& sp = g->loops(2).curves(0).spline();
+  EXPECT_TRUE(sp.closed());
+  EXPECT_EQ(sp.xy_size(), 6);  // the repeated first point is dropped
+  EXPECT_EQ(g->loops(2).curves(0).ref(), 6);
+}
+
+TEST(GeometryText, ErrorsNameTheFileAndLine) {
+  const std::string pts = "point 1 0 0\npoint 2 1 0\npoint 3 1 1\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"point 1 0 0\nbogus 1 2\n", "f.geom:2: unknown statement 'bogus'"},
+      {"point 1 0 zero\n", "f.geom:1: point 1: coordinates must be finite numbers"},
+      {"point 1 0 0\npoint 1 1 1\n", "f.geom:2: point '1' is defined twice"},
+      {pts + "segment 1 9 1\n", "f.geom:4: unknown point '9'"},
+      {pts + "segment 1 2 x\n", "f.geom:4: segment: ref 'x' is not a 32-bit integer"},
+      {pts + "segment 1 2 1\nsegment 3 1 2\n", "f.geom:5: the curve starts at point '3'"},
+      {pts + "segment 1 2 1\nsegment 2 3 2\n",
+       "f.geom:5: the loop started at line 4 is not closed"},
+      {pts + "segment 1 2 1\ncircle 0 0 1 2\n", "f.geom:5: circle: a circle is a loop by itself"},
+      {pts + "circle 0 0 -1 2\n", "f.geom:4: circle: the radius must be > 0"},
+      {pts + "point 4 2 0\narc 1 2 4 1\n", "f.geom:5: arc: the three points are collinear"},
+      {pts + "spline 1 2 2 3 1\n", "f.geom:4: spline: points '2' and '2' coincide"},
+      {pts + "segment 1 1 1\n", "f.geom:4: segment: its two points coincide"},
+      {"# nothing\n", "f.geom:1: no curves"},
+  };
+  for (const auto& [text, want] : cases) {
+    auto g = parse_geometry(text, "f.geom");
+    ASSERT_FALSE(g.has_value()) << text;
+    EXPECT_EQ(g.error().code, grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(g.error().message, HasSubstr(want)) << text;
+  }
+  auto missing = read_geometry_file("/nonexistent/x.geom");
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_EQ(missing.error().code, grpc::StatusCode::NOT_FOUND);
+}
+
+TEST(GeometryText, TheLoopSendsTheGeometryWithEveryCall) {
+  LoopOptions opt;
+  auto g = parse_geometry("circle 0.5 0.5 0.3 5\n", "c.geom");
+  ASSERT_TRUE(g.has_value());
+  opt.geometry = *g;
+  MeshData mesh = structured_rectangle(2, 2, 0, 0, 1, 1);
+  const std::vector<Field> fields = {{"u", std::vector<double>(mesh.num_vertices(), 1.0)}};
+  for (int k = 0; k < 3; ++k) {
+    auto job = make_adapt_job(mesh, fields, opt, 100.0, k);
+    ASSERT_TRUE(job.has_value()) << job.error().to_string();
+    EXPECT_EQ(job->header.geometry().SerializeAsString(), g->SerializeAsString());
+    const auto msgs = messages(*job);
+    ASSERT_FALSE(msgs.empty());
+    EXPECT_EQ(msgs[0].header().geometry().SerializeAsString(), g->SerializeAsString());
+  }
+  opt.geometry.Clear();
+  auto bare = make_adapt_job(mesh, fields, opt, 100.0, 0);
+  ASSERT_TRUE(bare.has_value());
+  EXPECT_FALSE(bare->header.has_geometry());
 }
 
 }  // namespace

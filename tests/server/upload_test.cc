@@ -9,7 +9,10 @@
 #include <gtest/gtest.h>
 
 #include "amesh/client/error.h"
+#include "amesh/client/geometry_text.h"
 #include "amesh/client/job.h"
+#include "amesh/generate/adapt.h"
+#include "amesh/server/pipeline.h"
 #include "support/test_support.h"
 
 namespace amesh::server {
@@ -378,6 +381,133 @@ TEST(Upload, OutputChunkClamped) {
   job.header.set_output_chunk_bytes(100u << 20);
   ASSERT_TRUE(assemble(messages_of(job), {}, &up).ok());
   EXPECT_EQ(up.output_chunk_bytes, Limits{}.max_output_chunk_bytes);
+}
+
+// The unit square (refs 1-4) with a hole of radius 0.3 (an arc, ref 5) and a spline bump-free
+// top edge given as a spline through collinear points (ref 3).
+v1::Geometry hole_geometry_proto() {
+  v1::Geometry g;
+  auto* outer = g.add_loops();
+  const auto seg = [&](double x0, double y0, double x1, double y1, int ref) {
+    auto* c = outer->add_curves();
+    c->set_ref(ref);
+    auto* s = c->mutable_segment();
+    s->set_x0(x0);
+    s->set_y0(y0);
+    s->set_x1(x1);
+    s->set_y1(y1);
+  };
+  seg(0, 0, 1, 0, 1);
+  seg(1, 0, 1, 1, 2);
+  auto* top = outer->add_curves();
+  top->set_ref(3);
+  for (double v : {1.0, 1.0, 0.6, 1.0, 0.5, 1.0, 0.0, 1.0}) top->mutable_spline()->add_xy(v);
+  seg(0, 1, 0, 0, 4);
+  auto* hole = g.add_loops()->add_curves();
+  hole->set_ref(5);
+  auto* a = hole->mutable_arc();
+  a->set_cx(0.5);
+  a->set_cy(0.5);
+  a->set_radius(0.3);
+  a->set_start(0.0);
+  a->set_sweep(2 * 3.141592653589793);
+  return g;
+}
+
+TEST(Geometry, RoundTripsThroughTheUploadIntoTheCoreDomain) {
+  client::Job job = testing::square_job();
+  *job.header.mutable_geometry() = hole_geometry_proto();
+  job.header.mutable_options()->set_hausd(0.004);
+  job.header.mutable_options()->set_reconstruct(true);
+  job.header.mutable_options()->set_ridge_angle_deg(60);
+  Upload up;
+  ASSERT_TRUE(assemble(messages_of(job), {}, &up).ok());
+  EXPECT_EQ(up.header.geometry().SerializeAsString(), job.header.geometry().SerializeAsString());
+  const AdaptOptions o = to_core_options(up.header.options(), Limits{});
+  EXPECT_EQ(o.hausd, 0.004);
+  EXPECT_TRUE(o.reconstruct);
+  EXPECT_EQ(o.ridge_angle_deg, 60);
+  const AdaptOptions d = to_core_options(v1::AdaptOptions(), Limits{});
+  EXPECT_LT(d.hausd, 0);  // unset: automatic
+  EXPECT_FALSE(d.reconstruct);
+  EXPECT_EQ(d.ridge_angle_deg, 45);
+
+  Domain dom;
+  ASSERT_TRUE(to_core_domain(up.header.geometry(), &dom).ok());
+  ASSERT_EQ(dom.loops.size(), 2u);
+  ASSERT_EQ(dom.loops[0].curves.size(), 4u);
+  EXPECT_EQ(dom.loops[0].curves[2].kind(), geometry::Curve::Kind::kSpline);
+  EXPECT_EQ(dom.loops[0].curves[2].ref(), 3);
+  ASSERT_EQ(dom.loops[1].curves.size(), 1u);
+  EXPECT_EQ(dom.loops[1].curves[0].kind(), geometry::Curve::Kind::kArc);
+  EXPECT_TRUE(dom.loops[1].curves[0].closed());
+  EXPECT_EQ(dom.loops[1].curves[0].ref(), 5);
+}
+
+TEST(Geometry, TheTextFormatGivesTheSameMessage) {
+  auto g = client::parse_geometry(
+      "# the square, a top edge through 4 points, and a hole\n"
+      "point 1 0 0\npoint 2 1 0\npoint 3 1 1\npoint 4 0 1\npoint m 0.6 1\npoint n 0.5 1\n"
+      "segment 1 2 1\nsegment 2 3 2\nspline 3 m n 4 3\nsegment 4 1 4\n"
+      "circle 0.5 0.5 0.3 5\n",
+      "hole.geom");
+  ASSERT_TRUE(g.has_value()) << g.error().to_string();
+  v1::Geometry want = hole_geometry_proto();
+  want.mutable_loops(0)->mutable_curves(2)->mutable_spline()->set_parametrization(
+      v1::SPLINE_PARAMETRIZATION_CENTRIPETAL);
+  want.mutable_loops(1)->mutable_curves(0)->mutable_arc()->set_sweep(2 * std::acos(-1.0));
+  EXPECT_EQ(g->SerializeAsString(), want.SerializeAsString()) << g->DebugString();
+}
+
+TEST(Geometry, BadGeometryNamesTheField) {
+  v1::Geometry g = hole_geometry_proto();
+  g.mutable_loops(1)->mutable_curves(0)->mutable_arc()->set_radius(0);
+  Domain d;
+  expect_bad(to_core_domain(g, &d), "header.geometry.loops[1].curves[0].arc", "radius");
+  g = hole_geometry_proto();
+  g.mutable_loops(0)->mutable_curves(2)->mutable_spline()->add_xy(7);
+  expect_bad(to_core_domain(g, &d), "header.geometry.loops[0].curves[2].spline.xy");
+  g = hole_geometry_proto();
+  g.mutable_loops(0)->mutable_curves(1)->mutable_segment()->set_y1(0.9);
+  expect_bad(to_core_domain(g, &d), "header.geometry", "loop 0 curve 1");
+  g = hole_geometry_proto();
+  g.mutable_loops(0)->add_curves()->set_ref(9);
+  expect_bad(to_core_domain(g, &d), "header.geometry.loops[0].curves[4]", "no shape");
+  g = hole_geometry_proto();
+  g.add_loops();
+  expect_bad(to_core_domain(g, &d), "header.geometry.loops[2].curves");
+  // The hole moved outside the square.
+  g = hole_geometry_proto();
+  g.mutable_loops(1)->mutable_curves(0)->mutable_arc()->set_cx(3);
+  expect_bad(to_core_domain(g, &d), "header.geometry", "outside");
+}
+
+TEST(Geometry, BadGeometryOptions) {
+  client::Job job = testing::square_job();
+  job.header.mutable_options()->set_hausd(std::numeric_limits<double>::quiet_NaN());
+  expect_bad(assemble(job), "header.options.hausd");
+  job = testing::square_job();
+  job.header.mutable_options()->set_ridge_angle_deg(200);
+  expect_bad(assemble(job), "header.options.ridge_angle_deg");
+}
+
+TEST(Geometry, ExecutePutsTheBoundaryOnTheCurves) {
+  client::Job job = testing::square_job("uniform", {{"h", 0.1}});
+  *job.header.mutable_geometry() = hole_geometry_proto();
+  Upload up;
+  ASSERT_TRUE(assemble(messages_of(job), {}, &up).ok());
+  JobOutput out;
+  const grpc::Status st = execute(std::move(up), Limits{}, amesh::adapt, {}, {}, &out);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  const Mesh& m = out.result.mesh;
+  int hole = 0;
+  for (std::size_t e = 0; e < m.edge.size(); ++e) {
+    if (m.edge_ref[e] != 5) continue;
+    ++hole;
+    for (Index v : m.edge[e]) EXPECT_NEAR(norm(m.xy[v] - Vec2{0.5, 0.5}), 0.3, 1e-12);
+  }
+  EXPECT_GT(hole, 15);
+  EXPECT_EQ(m.corners.size(), 4u);
 }
 
 }  // namespace

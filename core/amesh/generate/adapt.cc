@@ -7,19 +7,20 @@
 #include <optional>
 #include <stdexcept>
 
+#include "amesh/generate/boundary.h"
+#include "amesh/generate/complexity.h"
+#include "amesh/generate/context.h"
 #include "amesh/generate/edge_measure.h"
 #include "amesh/generate/fill.h"
 #include "amesh/generate/flips.h"
 #include "amesh/generate/front.h"
-#include "amesh/generate/keyset.h"
-#include "amesh/generate/repair.h"
-#include "amesh/generate/scaffold.h"
-#include "amesh/generate/boundary.h"
-#include "amesh/generate/complexity.h"
-#include "amesh/generate/context.h"
 #include "amesh/generate/initial.h"
+#include "amesh/generate/keyset.h"
 #include "amesh/generate/quads.h"
 #include "amesh/generate/reconnect.h"
+#include "amesh/generate/reconstruct.h"
+#include "amesh/generate/repair.h"
+#include "amesh/generate/scaffold.h"
 #include "amesh/generate/smooth.h"
 #include "amesh/metric/background_field.h"
 #include "amesh/metric/bend_limit.h"
@@ -73,6 +74,13 @@ Status validate_options(const AdaptOptions& o) {
   if (o.max_vertices < 3) return invalid_argument("max_vertices must be at least 3");
   if (!(o.corner_angle_deg >= 0 && o.corner_angle_deg <= 180)) {
     return invalid_argument("corner_angle_deg must be within [0, 180]");
+  }
+  if (std::isnan(o.hausd) || std::isinf(o.hausd)) {
+    return invalid_argument("hausd must be finite (< 0: automatic, 0: off), got " +
+                            std::to_string(o.hausd));
+  }
+  if (!(o.ridge_angle_deg >= 0 && o.ridge_angle_deg <= 180)) {
+    return invalid_argument("ridge_angle_deg must be within [0, 180]");
   }
   if (!(o.equilateral_below >= 0) || !std::isfinite(o.equilateral_below)) {
     return invalid_argument("equilateral_below must be 0 (off) or an anisotropy ratio, got " +
@@ -409,6 +417,17 @@ Expected<AdaptResult> adapt_unguarded(const AdaptInput& input, const AdaptOption
   // Quads are merged from right-triangle pairs: a quad-dominant mesh has them everywhere.
   if (options.quad_dominant) options.equilateral_below = 0.0;
   AMESH_RETURN_IF_ERROR(input.domain.validate());
+  if (options.reconstruct) {
+    bool bare = false;  // a loop without curves, to reconstruct
+    for (const BoundaryLoop& l : input.domain.loops) bare = bare || l.curves.empty();
+    if (bare) {
+      AdaptInput rebuilt{gen::reconstruct_geometry(input.domain, options.ridge_angle_deg),
+                         input.metric};
+      AdaptOptions o = options;
+      o.reconstruct = false;
+      return adapt_unguarded(rebuilt, o, progress, cancel);
+    }
+  }
   AdaptResult result;
   StageClock clock(result.timings);
   std::shared_ptr<const MetricField> field = input.metric;

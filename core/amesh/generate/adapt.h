@@ -69,6 +69,17 @@ struct AdaptOptions {
   // measures sample) are split then and the mesh reported again. Without the report that last
   // check is skipped too: such edges stay, and no warning says so.
   bool compute_report = true;
+  // Loops with curves (Domain geometry, or the reconstruction below) only: boundary edges no
+  // longer than a chord within `hausd` of its curve allows (the metric along the boundary
+  // intersected with the size sqrt(8 hausd / curvature), mmg's -hausd). < 0: 0.01 x the
+  // domain's bounding-box diagonal; 0: off.
+  double hausd = -1.0;
+  // Loops without curves: reconstruct a geometry from the polyline (ridges where it turns by
+  // more than ridge_angle_deg, at corners and ref changes; an interpolating C2 cubic spline
+  // through the vertices between ridges, a closed one for a loop without ridges), so that new
+  // boundary points lie on that curve instead of the chords.
+  bool reconstruct = false;
+  double ridge_angle_deg = 45.0;
 };
 
 struct Progress {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "amesh/generate/complexity.h"
 #include "amesh/geometry/predicates.h"
@@ -36,6 +37,7 @@ struct Loop {
   std::vector<Vec2> p;
   std::vector<std::int32_t> ref;  // edge k = p[k] -> p[k+1]
   std::vector<std::uint8_t> corner;
+  std::vector<geometry::Curve> curves;  // the loop's geometry in this orientation, or empty
 };
 
 // Metric length of pieces of a straight segment, refined until each piece is short.
@@ -97,10 +99,12 @@ double estimate_length(const std::vector<Loop>& loops, Context& ctx, LocateHint&
   return total;
 }
 
-// A point of a resampled curve and the index of the piece it lies on.
+// A point of a resampled curve, the index of the piece it lies on and (on a geometry curve)
+// its parameter.
 struct CurvePoint {
   Vec2 p;
   std::size_t piece;
+  double t = 0.0;
 };
 
 // The quality report (and evaluate.py) measure an edge with 8 Gauss points; the curve's pieces
@@ -109,11 +113,12 @@ struct CurvePoint {
 // points. Such a chord (above kChordLong by 8 points) gets a point of the curve where half of
 // its 8-point measure is reached, at most `budget` points in all. The points of unit chords,
 // all of them in a metric without such zones, are left as they are.
-void split_long_chords(const std::vector<Piece>& pieces, Context& ctx, LocateHint& hint,
-                       std::vector<CurvePoint>& pts, std::size_t budget) {
+// `onto(c, a, b)`: the point of the curve between a and b nearest to c.
+template <typename Onto>
+void split_long_chords(Context& ctx, LocateHint& hint, std::vector<CurvePoint>& pts,
+                       std::size_t budget, const Onto& onto) {
   constexpr double kChordLong = 1.9;  // the generator's repair threshold (below the report's 2)
   constexpr int kMaxPerChord = 8;     // splits of one chord of the resampling
-  if (pieces.empty()) return;
   std::size_t added = 0;
   std::vector<CurvePoint> res{pts.front()};
   for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
@@ -127,15 +132,7 @@ void split_long_chords(const std::vector<Piece>& pieces, Context& ctx, LocateHin
         // between a and b (on a straight side, the point itself).
         const double t = edge_length_split(ctx.field(), a.p, b.p, hint, 0.5, 8);
         const Vec2 c = a.p + (b.p - a.p) * t;
-        CurvePoint best{c, a.piece};
-        double d2 = INFINITY;
-        for (std::size_t i = a.piece; i <= b.piece && i < pieces.size(); ++i) {
-          const Vec2 q = geometry::closest_point_on_segment(pieces[i].a, pieces[i].b, c);
-          if (norm2(q - c) < d2) {
-            d2 = norm2(q - c);
-            best = {q, i};
-          }
-        }
+        const CurvePoint best = onto(c, a, b);
         ++splits;
         if (best.p == a.p || best.p == b.p) continue;  // no room: keep the chord
         todo.push_back(best);
@@ -149,6 +146,175 @@ void split_long_chords(const std::vector<Piece>& pieces, Context& ctx, LocateHin
   pts.swap(res);
 }
 
+// The polyline's version of split_long_chords' projection: onto the pieces between a and b.
+void split_long_chords(const std::vector<Piece>& pieces, Context& ctx, LocateHint& hint,
+                       std::vector<CurvePoint>& pts, std::size_t budget) {
+  if (pieces.empty()) return;
+  split_long_chords(ctx, hint, pts, budget, [&](Vec2 c, const CurvePoint& a, const CurvePoint& b) {
+    CurvePoint best{c, a.piece};
+    double d2 = INFINITY;
+    for (std::size_t i = a.piece; i <= b.piece && i < pieces.size(); ++i) {
+      const Vec2 q = geometry::closest_point_on_segment(pieces[i].a, pieces[i].b, c);
+      if (norm2(q - c) < d2) {
+        d2 = norm2(q - c);
+        best = {q, i};
+      }
+    }
+    return best;
+  });
+}
+
+// A parameter interval [t0, t1] of a geometry curve and its metric length.
+struct CurvePiece {
+  double t0, t1, len;
+};
+
+// Metric length of the curve's tangent at t; with hausd > 0, at least its length in the size
+// sqrt(8 hausd / curvature) (a chord of that length stays within hausd of the curve), never
+// finer than hmin.
+double tangent_length(const geometry::Curve& c, double t, Context& ctx, LocateHint& hint,
+                      double hausd) {
+  const Vec2 d = c.derivative(t);
+  double l = ctx.metric(c.point(t), hint).length(d);
+  if (hausd > 0) {
+    const double k = c.curvature(t);
+    if (k > 0) {
+      const double h = std::max(std::sqrt(8.0 * hausd / k), ctx.options().hmin);
+      l = std::max(l, norm(d) / h);
+    }
+  }
+  return l;
+}
+
+// measure_segment along a geometry curve: pieces of the parameter between its breaks, each at
+// most piece_len long, refined until each is short in the metric (the same rule).
+bool measure_curve(const geometry::Curve& c, Context& ctx, LocateHint& hint, double piece_len,
+                   double hausd, std::vector<CurvePiece>& out, std::size_t budget) {
+  const GaussRule g = gauss_legendre_01(2);
+  struct Item {
+    double a, b;
+    int depth;
+  };
+  std::vector<Item> stack;
+  const std::vector<double> br = c.breaks();
+  for (std::size_t i = br.size() - 1; i-- > 0;) {
+    const double a = br[i], b = br[i + 1];
+    const int m =
+        std::max(1, static_cast<int>(std::min(1e6, std::ceil(c.length(a, b) / piece_len))));
+    for (int j = m - 1; j >= 0; --j) {
+      stack.push_back({a + (b - a) * (static_cast<double>(j) / m),
+                       j + 1 == m ? b : a + (b - a) * (static_cast<double>(j + 1) / m), 0});
+    }
+  }
+  while (!stack.empty()) {
+    if (out.size() + stack.size() > budget || ctx.cancelled(4096)) return false;
+    const Item it = stack.back();
+    stack.pop_back();
+    const double w = it.b - it.a;
+    double l = 0;
+    for (int k = 0; k < g.n; ++k) {
+      l += g.w[k] * w * tangent_length(c, it.a + w * g.t[k], ctx, hint, hausd);
+    }
+    if (l > 0.25 && it.depth < 8 && std::isfinite(l)) {
+      const int k = static_cast<int>(std::clamp(std::ceil(l / 0.2), 2.0, 64.0));
+      for (int i = k - 1; i >= 0; --i) {
+        stack.push_back({it.a + w * (static_cast<double>(i) / k),
+                         i + 1 == k ? it.b : it.a + w * (static_cast<double>(i + 1) / k),
+                         it.depth + 1});
+      }
+      continue;
+    }
+    out.push_back({it.a, it.b, l});
+  }
+  return true;
+}
+
+// One loop given by its curves (in the loop's orientation): each curve measured along itself in
+// the metric, its count of edges rounded, the points spread evenly in metric arc length and
+// put on the curve; every curve's start is kept (a corner when the loop has several curves).
+Status discretize_curves(const std::vector<geometry::Curve>& curves, Context& ctx, LocateHint& hint,
+                         double piece_len, double hausd, BoundaryPoints& out) {
+  struct Measured {
+    std::vector<CurvePiece> pieces;
+    double len = 0;
+    int count = 1;
+  };
+  std::vector<Measured> ms(curves.size());
+  const std::size_t budget = static_cast<std::size_t>(
+      std::min<std::int64_t>(8 * ctx.options().max_vertices + (1 << 20), 1LL << 31));
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    if (ctx.cancelled(64)) return cancelled("cancelled during boundary discretisation");
+    if (!measure_curve(curves[c], ctx, hint, piece_len, hausd, ms[c].pieces, budget)) {
+      if (ctx.was_cancelled()) return cancelled("cancelled during boundary discretisation");
+      return resource_exhausted("the boundary alone would need more than max_vertices = " +
+                                std::to_string(ctx.options().max_vertices) +
+                                " points in this metric");
+    }
+    for (const CurvePiece& pc : ms[c].pieces) ms[c].len += pc.len;
+    ms[c].count = std::max(1, static_cast<int>(std::lround(ms[c].len)));
+  }
+  int total = 0;
+  for (const Measured& m : ms) total += m.count;
+  while (total < 3) {  // a loop needs at least a triangle's worth of points
+    auto it = std::max_element(ms.begin(), ms.end(), [](const Measured& a, const Measured& b) {
+      return a.len / a.count < b.len / b.count;
+    });
+    ++it->count;
+    ++total;
+  }
+  if (static_cast<std::int64_t>(out.xy.size()) + total > ctx.options().max_vertices) {
+    return resource_exhausted("boundary alone needs more than max_vertices = " +
+                              std::to_string(ctx.options().max_vertices) + " points");
+  }
+  const Index first = static_cast<Index>(out.xy.size());
+  std::vector<int> counts(curves.size());
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const geometry::Curve& cu = curves[c];
+    Measured& m = ms[c];
+    out.xy.push_back(cu.start());
+    out.corner.push_back(curves.size() > 1 ? 1 : 0);
+    const double step = m.len / m.count;
+    double acc = 0;
+    std::size_t pi = 0;
+    std::vector<CurvePoint> pts{{cu.start(), 0, 0.0}};
+    for (int k = 1; k < m.count; ++k) {
+      const double target = k * step;
+      while (pi < m.pieces.size() && acc + m.pieces[pi].len < target) acc += m.pieces[pi++].len;
+      if (pi >= m.pieces.size()) pi = m.pieces.size() - 1;
+      const CurvePiece& pc = m.pieces[pi];
+      const double f = pc.len > 0 ? std::clamp((target - acc) / pc.len, 0.0, 1.0) : 0.5;
+      const double t = pc.t0 + (pc.t1 - pc.t0) * f;
+      pts.push_back({cu.point(t), pi, t});
+    }
+    pts.push_back({cu.end(), m.pieces.empty() ? 0 : m.pieces.size() - 1, 1.0});
+    const auto used = static_cast<std::int64_t>(out.xy.size() + pts.size());
+    const std::int64_t cap = ctx.options().max_vertices;
+    split_long_chords(ctx, hint, pts, used < cap ? static_cast<std::size_t>(cap - used) : 0,
+                      [&](Vec2 q, const CurvePoint& a, const CurvePoint& b) {
+                        const geometry::Curve::Projection pr = cu.project(q, a.t, b.t);
+                        std::size_t i = a.piece;
+                        while (i < b.piece && m.pieces[i].t1 < pr.t) ++i;
+                        return CurvePoint{pr.point, i, pr.t};
+                      });
+    for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+      out.xy.push_back(pts[k].p);
+      out.corner.push_back(0);
+    }
+    counts[c] = static_cast<int>(pts.size()) - 1;
+  }
+  const Index last = static_cast<Index>(out.xy.size());
+  Index idx = first;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    for (int k = 0; k < counts[c]; ++k) {
+      const Index a = idx, b = (idx + 1 < last) ? idx + 1 : first;
+      out.edges.push_back({a, b});
+      out.edge_ref.push_back(curves[c].ref());
+      ++idx;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx) {
@@ -157,6 +323,7 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
   domain.bounds(lo, hi);
   const double diag = norm(hi - lo);
   const double piece_len = diag / 512.0;
+  const double hausd = ctx.options().hausd < 0 ? 0.01 * diag : ctx.options().hausd;
 
   // Orient loops by nesting depth: even depth counter-clockwise, odd clockwise.
   std::vector<Loop> loops;
@@ -169,7 +336,8 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
     l.corner.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       l.ref[k] = bl.edge_refs.empty() ? 0 : bl.edge_refs[k];
-      l.corner[k] = bl.corner.empty() ? 0 : (bl.corner[k] ? 1 : 0);
+      const bool kept = !bl.required.empty() && bl.required[k];
+      l.corner[k] = (bl.corner.empty() ? 0 : (bl.corner[k] ? 1 : 0)) | (kept ? 1 : 0);
     }
     int depth = 0;
     for (std::size_t o = 0; o < domain.loops.size(); ++o) {
@@ -183,6 +351,10 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
       std::vector<std::int32_t> r(n);
       for (std::size_t k = 0; k < n; ++k) r[(2 * n - 2 - k) % n] = l.ref[k];
       l.ref = r;
+      for (auto c = bl.curves.rbegin(); c != bl.curves.rend(); ++c)
+        l.curves.push_back(c->reversed());
+    } else {
+      l.curves = bl.curves;
     }
     // Corners by angle and where the edge ref changes.
     for (std::size_t k = 0; k < n; ++k) {
@@ -209,6 +381,10 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
         "the boundary alone", "points in this metric"));
   }
   for (const Loop& l : loops) {
+    if (!l.curves.empty()) {
+      AMESH_RETURN_IF_ERROR(discretize_curves(l.curves, ctx, hint, piece_len, hausd, out));
+      continue;
+    }
     const std::size_t n = l.p.size();
     // Break points: corners and ref changes; a loop without any starts at its first vertex.
     std::vector<std::size_t> breaks;

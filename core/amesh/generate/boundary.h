@@ -6,6 +6,9 @@
 // (so thin features crossing the boundary are seen), the count is rounded, and the points are
 // spread evenly in metric arc length. Corners and edge refs are kept; loops are oriented with
 // the domain on their left (outer loops counter-clockwise, holes clockwise).
+// A loop with curves (Domain geometry) is measured along its curves instead (Gauss-Legendre on
+// parameter pieces, the same refinement), with AdaptOptions::hausd's curvature size: every
+// new point is a point of its curve, every curve's start is kept, its edges carry its ref.
 #pragma once
 
 #include <array>

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "amesh/geometry/crossings.h"
@@ -55,7 +56,84 @@ int point_in_loop(const std::vector<Vec2>& poly, Vec2 p) {
   return inside ? 1 : -1;
 }
 
+std::string curve_where(std::size_t loop, std::size_t curve) {
+  return "loop " + str(static_cast<std::int64_t>(loop)) + " curve " +
+         str(static_cast<std::int64_t>(curve));
+}
+
+// The curves of one loop: each valid, chained end to start within `tol`, a closed curve alone.
+Status check_curves(std::size_t li, const std::vector<geometry::Curve>& curves, double tol) {
+  const std::size_t n = curves.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (Status st = curves[k].validate(); !st.ok()) {
+      return invalid_argument(curve_where(li, k) + ": " + st.message());
+    }
+    if (n > 1 && curves[k].closed()) {
+      return invalid_argument(curve_where(li, k) +
+                              " is closed (a full circle or closed spline is a loop alone)");
+    }
+  }
+  if (n == 1 && !curves[0].closed()) {
+    return invalid_argument(curve_where(li, 0) + " is not closed and is the loop's only curve");
+  }
+  for (std::size_t k = 0; n > 1 && k < n; ++k) {
+    const Vec2 e = curves[k].end(), s = curves[(k + 1) % n].start();
+    if (!(norm(e - s) <= tol)) {
+      return invalid_argument(curve_where(li, k) + " ends at " + internal::fmt_point(e) + " but " +
+                              curve_where(li, (k + 1) % n) + " starts at " +
+                              internal::fmt_point(s) + " (the chain is not closed)");
+    }
+  }
+  return {};
+}
+
+// Samples along a curve for the loop's polyline: its start, then interior points (arcs: every
+// 1/64 of a turn; splines: two per piece, at least 8), not its end.
+void sample_curve(const geometry::Curve& c, std::vector<Vec2>& out) {
+  int m = 1;
+  if (c.kind() == geometry::Curve::Kind::kArc) {
+    m = std::max(c.closed() ? 8 : 2,
+                 static_cast<int>(std::ceil(std::abs(c.sweep()) * 64 / (2 * std::numbers::pi))));
+  } else if (c.kind() == geometry::Curve::Kind::kSpline) {
+    m = std::max(8, static_cast<int>(2 * c.spline_data()->num_pieces()));
+  }
+  for (int i = 0; i < m; ++i) out.push_back(c.point(static_cast<double>(i) / m));
+}
+
 }  // namespace
+
+Expected<Domain> Domain::from_curves(std::vector<std::vector<geometry::Curve>> loops) {
+  Domain d;
+  for (std::size_t li = 0; li < loops.size(); ++li) {
+    std::vector<geometry::Curve>& curves = loops[li];
+    if (curves.empty()) {
+      return invalid_argument("loop " + str(static_cast<std::int64_t>(li)) + " has no curves");
+    }
+    for (std::size_t k = 0; k < curves.size(); ++k) {
+      if (Status st = curves[k].validate(); !st.ok()) {
+        return invalid_argument(curve_where(li, k) + ": " + st.message());
+      }
+    }
+    BoundaryLoop l;
+    for (const geometry::Curve& c : curves) {
+      const std::size_t before = l.points.size();
+      sample_curve(c, l.points);
+      l.edge_refs.resize(l.points.size(), c.ref());
+      l.corner.resize(l.points.size(), false);
+      l.corner[before] = curves.size() > 1;
+    }
+    l.curves = std::move(curves);
+    d.loops.push_back(std::move(l));
+  }
+  return d;
+}
+
+bool Domain::has_curves() const {
+  for (const BoundaryLoop& l : loops) {
+    if (!l.curves.empty()) return true;
+  }
+  return false;
+}
 
 Domain Domain::unit_square() { return rectangle({0.0, 0.0}, {1.0, 1.0}); }
 
@@ -157,11 +235,24 @@ Expected<Domain> Domain::from_mesh_boundary(const Mesh& mesh) {
     inc[fill[edges[i].a]++] = static_cast<Index>(i);
     inc[fill[edges[i].b]++] = static_cast<Index>(i);
   }
-  std::vector<char> is_corner(nv, 0);
+  std::vector<char> is_corner(nv, 0), is_required(nv, 0);
   for (Index c : mesh.corners) {
     if (c >= 0 && c < nv) is_corner[c] = 1;
   }
   const bool any_corner = !mesh.corners.empty();
+  bool any_required = false;
+  const auto require = [&](Index c) {
+    if (c < 0 || c >= nv) return;
+    is_required[c] = 1;
+    any_required = true;
+  };
+  for (Index c : mesh.required_vertices) require(c);
+  // A ridge's ends are breaks: the boundary is neither smoothed nor resampled across them.
+  for (Index r : mesh.ridges) {
+    if (r < 0 || r >= mesh.num_edges()) continue;
+    require(mesh.edge[r][0]);
+    require(mesh.edge[r][1]);
+  }
   const bool any_ref = !mesh.edge.empty() && mesh.edge_ref.size() == mesh.edge.size();
 
   Domain d;
@@ -189,9 +280,9 @@ Expected<Domain> Domain::from_mesh_boundary(const Mesh& mesh) {
     }
     // Start the loop at a corner when there is one (curves then run corner to corner).
     std::size_t s = 0;
-    if (any_corner) {
+    if (any_corner || any_required) {
       for (std::size_t k = 0; k < verts.size(); ++k) {
-        if (is_corner[verts[k]]) {
+        if (is_corner[verts[k]] || is_required[verts[k]]) {
           s = k;
           break;
         }
@@ -204,6 +295,9 @@ Expected<Domain> Domain::from_mesh_boundary(const Mesh& mesh) {
     if (any_ref) l.edge_refs = std::move(refs);
     if (any_corner) {
       for (Index k : verts) l.corner.push_back(is_corner[k] != 0);
+    }
+    if (any_required) {
+      for (Index k : verts) l.required.push_back(is_required[k] != 0);
     }
     d.loops.push_back(std::move(l));
   }
@@ -221,6 +315,14 @@ Status Domain::validate() const {
   std::vector<std::array<std::int32_t, 2>> segs;
   std::vector<std::pair<std::size_t, std::size_t>> seg_where;  // (loop, edge)
   std::vector<std::pair<std::size_t, std::size_t>> pt_where;   // (loop, point)
+  if (has_curves()) {
+    Vec2 lo, hi;
+    bounds(lo, hi);
+    const double tol = 1e-9 * std::max(norm(hi - lo), 1e-300);
+    for (std::size_t li = 0; li < loops.size(); ++li) {
+      AMESH_RETURN_IF_ERROR(check_curves(li, loops[li].curves, tol));
+    }
+  }
   for (std::size_t li = 0; li < loops.size(); ++li) {
     const BoundaryLoop& l = loops[li];
     const std::size_t n = l.points.size();
@@ -237,6 +339,11 @@ Status Domain::validate() const {
     if (!l.corner.empty() && l.corner.size() != n) {
       return invalid_argument(lname + " has " + str(static_cast<std::int64_t>(l.corner.size())) +
                               " corner flags for " + str(static_cast<std::int64_t>(n)) +
+                              " points (one per point, or none)");
+    }
+    if (!l.required.empty() && l.required.size() != n) {
+      return invalid_argument(lname + " has " + str(static_cast<std::int64_t>(l.required.size())) +
+                              " required flags for " + str(static_cast<std::int64_t>(n)) +
                               " points (one per point, or none)");
     }
     if (pts.size() + n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {

@@ -4,6 +4,7 @@ target_sources(amesh_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/adapt.cc
   ${CMAKE_CURRENT_LIST_DIR}/triangulation.cc
   ${CMAKE_CURRENT_LIST_DIR}/boundary.cc
+  ${CMAKE_CURRENT_LIST_DIR}/reconstruct.cc
   ${CMAKE_CURRENT_LIST_DIR}/initial.cc
   ${CMAKE_CURRENT_LIST_DIR}/complexity.cc
   ${CMAKE_CURRENT_LIST_DIR}/reconnect.cc

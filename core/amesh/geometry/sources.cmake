@@ -13,4 +13,7 @@ set_target_properties(amesh_predicates_obj PROPERTIES POSITION_INDEPENDENT_CODE 
 amesh_warnings(amesh_predicates_obj)
 target_sources(amesh_core PRIVATE $<TARGET_OBJECTS:amesh_predicates_obj>)
 target_link_libraries(amesh_core PRIVATE $<LINK_ONLY:CGAL::CGAL>)
-target_sources(amesh_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/crossings.cc)
+target_sources(amesh_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/crossings.cc
+  ${CMAKE_CURRENT_LIST_DIR}/cubic_spline.cc
+  ${CMAKE_CURRENT_LIST_DIR}/curve.cc)

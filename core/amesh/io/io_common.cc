@@ -160,6 +160,7 @@ Status check_mesh_for_write(const Mesh& mesh) {
   AMESH_RETURN_IF_ERROR(check_list(mesh.corners, nv, "corner", "vertex"));
   AMESH_RETURN_IF_ERROR(check_list(mesh.required_vertices, nv, "required vertex", "vertex"));
   AMESH_RETURN_IF_ERROR(check_list(mesh.required_edges, mesh.num_edges(), "required edge", "edge"));
+  AMESH_RETURN_IF_ERROR(check_list(mesh.ridges, mesh.num_edges(), "ridge", "edge"));
   return {};
 }
 

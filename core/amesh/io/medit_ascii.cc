@@ -3,8 +3,8 @@
 // Medit ASCII .mesh / .sol, reading and writing. Keywords are case-insensitive, '#' starts a
 // comment, indices are 1-based on disk and 0-based in memory. Read: MeshVersionFormatted 1-4,
 // Dimension 2 (or 3 when every z is 0), Vertices, Edges, Triangles, Quadrilaterals (with refs),
-// Corners, RequiredVertices, RequiredEdges, SolAtVertices (types 1, 2, 3; several per line) and
-// End; other libMeshb keywords are skipped by their counted layout, unknown ones up to the next
+// Corners, RequiredVertices, RequiredEdges, Ridges, SolAtVertices (types 1, 2, 3; several per line)
+// and End; other libMeshb keywords are skipped by their counted layout, unknown ones up to the next
 // word. Every count is checked against the bytes left before anything is allocated.
 #include <cmath>
 
@@ -24,7 +24,7 @@ struct Parsed {
   int dim = 0;
   Mesh mesh;
   bool have_vertices = false, have_edges = false, have_tris = false, have_quads = false;
-  bool have_corners = false, have_reqv = false, have_reqe = false;
+  bool have_corners = false, have_reqv = false, have_reqe = false, have_ridges = false;
   bool have_sol = false;
   Solution sol;
 };
@@ -129,7 +129,7 @@ class AsciiParser {
   const std::string& path_;
   Parsed r_;
   std::int64_t edges_line_ = 0, tris_line_ = 0, quads_line_ = 0, corners_line_ = 0, reqv_line_ = 0,
-               reqe_line_ = 0;
+               reqe_line_ = 0, ridges_line_ = 0;
 };
 
 Status AsciiParser::read_vertices() {
@@ -329,6 +329,7 @@ Status AsciiParser::check_deferred() {
   AMESH_RETURN_IF_ERROR(flat(m.corners, corners_line_, "Corners", nv, "vertex"));
   AMESH_RETURN_IF_ERROR(flat(m.required_vertices, reqv_line_, "RequiredVertices", nv, "vertex"));
   AMESH_RETURN_IF_ERROR(flat(m.required_edges, reqe_line_, "RequiredEdges", m.num_edges(), "edge"));
+  AMESH_RETURN_IF_ERROR(flat(m.ridges, ridges_line_, "Ridges", m.num_edges(), "edge"));
   return {};
 }
 
@@ -390,6 +391,10 @@ Status AsciiParser::run() {
       AMESH_RETURN_IF_ERROR(once(r_.have_reqe, "RequiredEdges"));
       AMESH_RETURN_IF_ERROR(read_list("RequiredEdges", m.required_edges, r_.have_edges,
                                       m.num_edges(), "edge", reqe_line_));
+    } else if (iequals(tok, "Ridges")) {
+      AMESH_RETURN_IF_ERROR(once(r_.have_ridges, "Ridges"));
+      AMESH_RETURN_IF_ERROR(
+          read_list("Ridges", m.ridges, r_.have_edges, m.num_edges(), "edge", ridges_line_));
     } else if (iequals(tok, "SolAtVertices")) {
       AMESH_RETURN_IF_ERROR(read_sol());
     } else {
@@ -458,6 +463,7 @@ Status write_medit_ascii(const Mesh& mesh, const std::string& path) {
   write_list(out, "Corners", mesh.corners);
   write_list(out, "RequiredVertices", mesh.required_vertices);
   write_list(out, "RequiredEdges", mesh.required_edges);
+  write_list(out, "Ridges", mesh.ridges);
   out.put("\nEnd\n");
   return out.close();
 }

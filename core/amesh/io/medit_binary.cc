@@ -94,7 +94,7 @@ class BinaryParser {
   int int_size_ = 4, real_size_ = 8, pos_size_ = 4, count_size_ = 4;
   std::size_t pos_ = 0, limit_ = 0;
   std::size_t edges_at_ = 0, tris_at_ = 0, quads_at_ = 0, corners_at_ = 0, reqv_at_ = 0,
-              reqe_at_ = 0;
+              reqe_at_ = 0, ridges_at_ = 0;
 };
 
 Status BinaryParser::read_count(const char* kw, std::size_t entry_bytes, std::int64_t& n) {
@@ -307,6 +307,7 @@ Status BinaryParser::check_deferred() {
   AMESH_RETURN_IF_ERROR(flat(m.corners, corners_at_, "Corners", nv, "vertex"));
   AMESH_RETURN_IF_ERROR(flat(m.required_vertices, reqv_at_, "RequiredVertices", nv, "vertex"));
   AMESH_RETURN_IF_ERROR(flat(m.required_edges, reqe_at_, "RequiredEdges", m.num_edges(), "edge"));
+  AMESH_RETURN_IF_ERROR(flat(m.ridges, ridges_at_, "Ridges", m.num_edges(), "edge"));
   return {};
 }
 
@@ -395,6 +396,10 @@ Status BinaryParser::run() {
       case medit::kRequiredEdges:
         AMESH_RETURN_IF_ERROR(read_list("RequiredEdges", m.required_edges, r_.have_edges,
                                         m.num_edges(), "edge", reqe_at_));
+        break;
+      case medit::kRidges:
+        AMESH_RETURN_IF_ERROR(
+            read_list("Ridges", m.ridges, r_.have_edges, m.num_edges(), "edge", ridges_at_));
         break;
       case medit::kSolAtVertices:
         AMESH_RETURN_IF_ERROR(read_sol());
@@ -518,7 +523,7 @@ Status write_medit_binary(const Mesh& mesh, const std::string& path, int version
       cells_bytes(mesh.edge.size(), 3) + cells_bytes(mesh.tri.size(), 4) +
       cells_bytes(mesh.quad.size(), 5) + cells_bytes(mesh.corners.size(), 1) +
       cells_bytes(mesh.required_vertices.size(), 1) + cells_bytes(mesh.required_edges.size(), 1) +
-      BinaryWriter::kw_bytes(version, 0);
+      cells_bytes(mesh.ridges.size(), 1) + BinaryWriter::kw_bytes(version, 0);
   AMESH_RETURN_IF_ERROR(check_size(version, total));
   OutFile out;
   AMESH_RETURN_IF_ERROR(out.open(path));
@@ -539,6 +544,7 @@ Status write_medit_binary(const Mesh& mesh, const std::string& path, int version
   write_list(w, medit::kCorners, mesh.corners);
   write_list(w, medit::kRequiredVertices, mesh.required_vertices);
   write_list(w, medit::kRequiredEdges, mesh.required_edges);
+  write_list(w, medit::kRidges, mesh.ridges);
   w.keyword(medit::kEnd, 0);
   if (out.bytes_written() != total) {
     return internal_error("meshb writer: wrote " + std::to_string(out.bytes_written()) +

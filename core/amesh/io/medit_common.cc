@@ -69,7 +69,6 @@ struct NamedLayout {
 
 // {counted, ints, reals, dim_reals, sol}
 const NamedLayout kSkippable[] = {
-    {"Ridges", {true, 1, 0, 0, false}},
     {"RequiredTriangles", {true, 1, 0, 0, false}},
     {"RequiredQuadrilaterals", {true, 1, 0, 0, false}},
     {"Tetrahedra", {true, 5, 0, 0, false}},

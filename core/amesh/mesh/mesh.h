@@ -50,6 +50,9 @@ struct Mesh {
   std::vector<Index> corners;
   std::vector<Index> required_vertices;
   std::vector<Index> required_edges;  // indices into `edge`
+  // Feature edges (Medit Ridges, indices into `edge`): the boundary is not smoothed across
+  // their ends (Domain::from_mesh_boundary makes those ends required points).
+  std::vector<Index> ridges;
 
   // Derived adjacency (see the header comment), filled by build_adjacency().
   std::vector<std::array<Index, 3>> tri_nbr;

@@ -250,6 +250,7 @@ MeshCheck check_valid(const Mesh& mesh, const CheckOptions& options) {
   in_range(mesh.corners, "corners", nv, "vertices");
   in_range(mesh.required_vertices, "required_vertices", nv, "vertices");
   in_range(mesh.required_edges, "required_edges", ne, "edges");
+  in_range(mesh.ridges, "ridges", ne, "edges");
 
   // Conformity over the sorted half-edges of all (index-valid) elements.
   internal::HalfEdgeOptions heo;
@@ -339,8 +340,9 @@ MeshCheck check_valid(const Mesh& mesh, const CheckOptions& options) {
                                          return std::pair(h.lo, h.hi) < e;
                                        });
       if (it == he.end() || it->lo != lo || it->hi != hi) {
-        P.add([&] {
-          return "edge " + str(i) + " " + edge_str(mesh.edge[i][0], mesh.edge[i][1]) +
+        // Captured by copy: clang before 16 cannot capture a structured binding.
+        P.add([&, e = i] {
+          return "edge " + str(e) + " " + edge_str(mesh.edge[e][0], mesh.edge[e][1]) +
                  " is not an edge of any element";
         });
       }

@@ -324,6 +324,42 @@ def case_stats_matches_evaluator(r):
                 check(abs(v - o) <= 1e-6 * max(abs(v), abs(o)) + 1e-12, "%s.%s: %r vs %r" % (sect, k, v, o))
 
 
+def case_adapt_geometry(r):
+    """adapt --local --geometry: the hole's boundary vertices on the circle, errors with the
+    file and line, --reconstruct excluding --geometry."""
+    p = r.run("adapt", "--help", expect=EXIT_OK)
+    if "--geometry" not in p.stdout:
+        return SKIP  # a build without the client library: adapt is a placeholder
+    geom = r.path("hole.geom")
+    with open(geom, "w") as f:
+        f.write("# square and hole\npoint 1 0 0\npoint 2 1 0\npoint 3 1 1\npoint 4 0 1\n"
+                "segment 1 2 1\nsegment 2 3 2\nsegment 3 4 3\nsegment 4 1 4\n"
+                "circle 0.5 0.5 0.3 5\n")
+    out = r.path("hole.mesh")
+    r.run("adapt", "--local", "-q", "--case", "uniform", "--param", "h=0.1", "--geometry", geom,
+          "--hausd", "0.001", "-o", out, expect=EXIT_OK)
+    V = read_medit(out, "Vertices", 3)
+    E = read_medit(out, "Edges", 3)
+    hole = [e for e in E if int(e[2]) == 5]
+    check(len(hole) > 30, "%d hole edges (hausd 0.001 asks for more than 30)" % len(hole))
+    for e in hole:
+        for v in e[:2]:
+            x, y = V[int(v) - 1][:2]
+            rad = math.hypot(x - 0.5, y - 0.5)
+            check(abs(rad - 0.3) < 1e-12, "hole vertex at radius %.17g" % rad)
+    bad = r.path("bad.geom")
+    with open(bad, "w") as f:
+        f.write("point 1 0 0\npoint 2 1 0\npoint 3 1 1\nsegment 1 2 1\n\nsegment 3 1 2\n")
+    p = r.run("adapt", "--local", "--case", "uniform", "--geometry", bad, expect=EXIT_INPUT)
+    check("bad.geom:6:" in p.stderr and "previous curve ended at point '2'" in p.stderr, p.stderr)
+    p = r.run("adapt", "--local", "--case", "uniform", "--geometry", r.path("none.geom"),
+              expect=EXIT_INPUT)
+    check("none.geom" in p.stderr, p.stderr)
+    r.run("adapt", "--local", "--case", "uniform", "--geometry", geom, "--reconstruct",
+          expect=EXIT_USAGE)
+    r.run("adapt", "--local", "--case", "uniform", "--ridge-angle", "200", expect=EXIT_USAGE)
+
+
 CASES = {k[5:]: v for k, v in globals().items() if k.startswith("case_")}
 
 

@@ -68,6 +68,7 @@ TEST(Gmsh, RoundTripWithNodeData) {
   Mesh m = sample_mesh();
   m.required_vertices.clear();  // not representable in .msh
   m.required_edges.clear();
+  m.ridges.clear();
   // Only corners carry vertex refs in .msh.
   std::vector<std::int32_t> vref(9, 0);
   for (Index c : m.corners) vref[c] = m.vertex_ref[c];

@@ -87,6 +87,7 @@ inline Mesh sample_mesh() {
   m.corners = {0, 2, 8, 6};
   m.required_vertices = {4};
   m.required_edges = {0, 5};
+  m.ridges = {2, 3, 7};
   return m;
 }
 
@@ -114,6 +115,7 @@ inline void expect_same_mesh(const Mesh& a, const Mesh& b, CompareOptions o = {}
   if (o.required) {
     EXPECT_EQ(a.required_vertices, b.required_vertices);
     EXPECT_EQ(a.required_edges, b.required_edges);
+    EXPECT_EQ(a.ridges, b.ridges);
   }
 }
 

@@ -78,6 +78,24 @@ TEST(MeditAscii, SkipsCommentsUnknownAndUnstoredKeywordsCaseInsensitively) {
   ASSERT_EQ(m->num_edges(), 4);  // after the skipped blocks, on one line
   EXPECT_EQ(m->edge[2], (std::array<Index, 2>{2, 3}));
   EXPECT_TRUE(m->tri.empty());
+  EXPECT_EQ(m->ridges, (std::vector<Index>{0, 1}));  // read before the Edges they name
+}
+
+TEST(MeditAscii, KeepsCornersRequiredAndRidgesThroughARoundTrip) {
+  TempDir dir;
+  Mesh m = sample_mesh();
+  ASSERT_TRUE(write_mesh(m, dir.path("k.mesh")).ok());
+  const std::string text = read_bytes(dir.path("k.mesh"));
+  EXPECT_THAT(text, ::testing::HasSubstr("\nCorners\n4\n1\n3\n9\n7\n"));
+  EXPECT_THAT(text, ::testing::HasSubstr("\nRequiredVertices\n1\n5\n"));
+  EXPECT_THAT(text, ::testing::HasSubstr("\nRequiredEdges\n2\n1\n6\n"));
+  EXPECT_THAT(text, ::testing::HasSubstr("\nRidges\n3\n3\n4\n8\n"));
+  auto back = read_mesh(dir.path("k.mesh"));
+  ASSERT_TRUE(back) << back.status().to_string();
+  expect_same_mesh(m, *back);
+  m.ridges = {8};
+  EXPECT_THAT(write_mesh(m, dir.path("k.mesh")).message(),
+              ::testing::HasSubstr("ridge 0: edge index 8"));
 }
 
 TEST(MeditAscii, ReadsPlanarDimension3FilesAsMmgWritesThemForGmsh) {

@@ -164,12 +164,13 @@ TEST(MeditBinary, ReadsByteSwappedFiles) {
 
 TEST(MeditBinary, ReadsWhatMmgWritesAndSkipsUnknownKeywords) {
   // mmg2d: End carries the end-of-file position; its .solb End has no position at all.
-  // A keyword amesh does not store (Ridges, 14) and a made-up one (99) are jumped over.
+  // A keyword amesh does not store (RequiredTriangles, 17) and a made-up one (99) are jumped
+  // over.
   TempDir dir;
   Bytes e;
   e.i32(1).i32(2).i32(3).i32(20).i32(2);
   e.i32(4).i32(72).i32(2).f64(0).f64(0).i32(0).f64(1).f64(0).i32(0);  // 28 + 4 + 40
-  e.i32(14).i32(92).i32(2).i32(1).i32(2);                             // Ridges
+  e.i32(17).i32(92).i32(2).i32(1).i32(2);                             // RequiredTriangles
   e.i32(99).i32(108).i32(12345).i32(0);                               // unknown
   e.i32(5).i32(132).i32(1).i32(1).i32(2).i32(8);                      // Edges
   e.i32(54).i32(140);
@@ -188,6 +189,33 @@ TEST(MeditBinary, ReadsWhatMmgWritesAndSkipsUnknownKeywords) {
   auto sol = read_sol(dir.path("mmg.solb"), 1);
   ASSERT_TRUE(sol) << sol.status().to_string();
   EXPECT_EQ(sol->fields[0].values, (std::vector<double>{42}));
+}
+
+TEST(MeditBinary, RidgesAreReadAsWrittenByLibMeshbAndBadOnesNamed) {
+  // Vertices (2), Edges (1), Ridges (code 14): count, then 1-based edge indices.
+  TempDir dir;
+  auto file = [](std::int32_t count, std::int32_t ridge) {
+    Bytes e;
+    e.i32(1).i32(2).i32(3).i32(20).i32(2);
+    e.i32(4).i32(72).i32(2).f64(0).f64(0).i32(0).f64(1).f64(0).i32(0);
+    e.i32(5).i32(96).i32(1).i32(1).i32(2).i32(8);
+    e.i32(14).i32(112).i32(count).i32(ridge);
+    e.i32(54).i32(0);
+    return e.s;
+  };
+  write_bytes(dir.path("r.meshb"), file(1, 1));
+  auto m = read_mesh(dir.path("r.meshb"));
+  ASSERT_TRUE(m) << m.status().to_string();
+  EXPECT_EQ(m->ridges, (std::vector<Index>{0}));
+
+  write_bytes(dir.path("r.meshb"), file(1, 2));
+  expect_parse_error(
+      read_mesh(dir.path("r.meshb")).status(),
+      {"r.meshb", "byte offset 108", "Ridges entry 1: edge index 2 out of range [1, 1]"});
+  write_bytes(dir.path("r.meshb"), file(5, 1));
+  expect_parse_error(read_mesh(dir.path("r.meshb")).status(),
+                     {"r.meshb", "byte offset 104", "Ridges: declared count 5 of 4-byte entries",
+                      "only 4 remain in the block"});
 }
 
 TEST(MeditBinary, ReadsVersion1SinglePrecision) {

@@ -79,6 +79,10 @@ struct LoopOptions {
   std::string metric_field;                  // empty: the first field the solver returns
   v1::AdaptOptions adapt;                    // placement, gradation, smoothing, max_vertices, ...
   std::vector<std::string> transfer_fields;  // solver fields to interpolate onto the new mesh
+  // The domain's true boundary (geometry_text.h reads one), sent with every call so that new
+  // boundary points go on its curves: a curved wall then survives any number of adaptations.
+  // Empty: the mesh's own boundary is the domain (adapt.reconstruct rebuilds curves from it).
+  v1::Geometry geometry;
 
   // Settled: |dN| / N < settle_vertices and |de| / e < settle_error between two iterations.
   // Either <= 0 disables the test.

@@ -6,7 +6,8 @@
 // the Lp metrics of several fields, each optionally graded on the sent mesh), meshed by
 // amesh::adapt, the requested fields are carried onto the new mesh by amesh::FieldTransfer
 // (header.transfer_mode: P1 interpolation, or the conservative L2 projection), and the answer
-// is cut into AdaptEvent messages. No geometry here: all of it is the core's. The gRPC handler runs
+// is cut into AdaptEvent messages; header.geometry, when given, is the domain instead
+// (to_core_domain). No geometry here: all of it is the core's. The gRPC handler runs
 // execute() on a worker and emit_events() on its own thread; the CLI's --local path runs both
 // in-process, so a local result is the same bytes as a remote one.
 //
@@ -52,6 +53,11 @@ struct JobOutput {
 // The core's options for a request's header (max_vertices: the smaller of the request's and
 // the server's limit).
 AdaptOptions to_core_options(const v1::AdaptOptions& o, const Limits& limits);
+
+// header.geometry as the core's Domain (curves, and the polylines through them), validated.
+// INVALID_ARGUMENT naming the field ("header.geometry.loops[1].curves[0].arc: radius must be
+// > 0", "header.geometry: loop 0 curve 2 ends at ... (the chain is not closed)").
+grpc::Status to_core_domain(const v1::Geometry& geometry, Domain* out);
 
 // Converts, meshes and transfers. Errors: INVALID_ARGUMENT naming the field (e.g. a boundary
 // that is not closed or crosses itself: "boundary_edges: ..."; an unknown analytic metric:
