@@ -4,10 +4,13 @@
 //                  --metrics-listen 0.0.0.0:9464 --tls-cert srv.pem --tls-key srv.key
 //
 // Every flag can also be set by an environment variable (AMESH_LISTEN, AMESH_MAX_CONCURRENT,
-// ...; the flag wins). SIGTERM / SIGINT: drain (health NOT_SERVING, refuse new calls, let running
-// ones finish up to --grace-seconds), then exit 0; a second signal stops at once.
-// Exit codes: 0 after a drain, 1 when the server cannot start, 2 for bad flags.
+// AMESH_UPLOAD_IDLE_TIMEOUT, AMESH_MAX_CALL_DURATION, ...; the flag wins). SIGTERM / SIGINT: drain
+// (health NOT_SERVING, refuse new calls, let running ones finish up to --grace-seconds), then exit
+// 0; a second signal stops at once. Exit codes: 0 after a drain, 1 when the server cannot start, 2
+// for bad flags.
+#include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
   int workers = 0, queue = -1;
   std::uint64_t max_vertices = 10'000'000;
   double max_request_mb = 1024.0, grace_seconds = 30.0;
+  double upload_idle_timeout = 30.0, download_stall_timeout = 60.0, max_call_duration = 3600.0;
   bool no_reflection = false;
   app.add_option("--listen", listen, "Address to serve gRPC on (host:port)")
       ->envname("AMESH_LISTEN")
@@ -103,6 +107,25 @@ int main(int argc, char** argv) {
       ->envname("AMESH_GRACE_SECONDS")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--upload-idle-timeout", upload_idle_timeout,
+                 "Seconds an Adapt upload may go without a message (also before the first) "
+                 "before the call ends with DEADLINE_EXCEEDED; 0 = no limit")
+      ->envname("AMESH_UPLOAD_IDLE_TIMEOUT")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--download-stall-timeout", download_stall_timeout,
+                 "Seconds a sent message may wait for the client to take it before the call "
+                 "ends with DEADLINE_EXCEEDED; 0 = no limit")
+      ->envname("AMESH_DOWNLOAD_STALL_TIMEOUT")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option(
+         "--max-call-duration", max_call_duration,
+         "Longest Adapt call in seconds, on top of the client's deadline (DEADLINE_EXCEEDED "
+         "past it); 0 = no limit")
+      ->envname("AMESH_MAX_CALL_DURATION")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--no-reflection", no_reflection, "Do not serve gRPC server reflection")
       ->envname("AMESH_NO_REFLECTION");
   app.set_version_flag("--version", AMESH_VERSION);
@@ -130,6 +153,12 @@ int main(int argc, char** argv) {
   opt.service.limits.max_request_bytes = static_cast<std::uint64_t>(max_request_mb * 1048576.0);
   opt.service.logger = logger;
   opt.service.log_format = format;
+  auto millis = [](double seconds) {
+    return std::chrono::milliseconds(static_cast<std::int64_t>(seconds * 1000.0 + 0.5));
+  };
+  opt.service.upload_idle_timeout = millis(upload_idle_timeout);
+  opt.service.download_stall_timeout = millis(download_stall_timeout);
+  opt.service.max_call_duration = millis(max_call_duration);
   std::string err;
   for (auto [path, dst] :
        {std::pair{&tls_cert, &opt.tls_cert_pem}, std::pair{&tls_key, &opt.tls_key_pem},
@@ -156,17 +185,24 @@ int main(int argc, char** argv) {
   auto started = AmeshServer::start(opt);
   if (!started) return fail(started.status().to_string());
   std::unique_ptr<AmeshServer> server = std::move(*started);
-  log_event(*logger, format, spdlog::level::info, "listening",
-            {{"address", listen},
-             {"port", server->port()},
-             {"tls", !opt.tls_cert_pem.empty()},
-             {"mtls", !opt.client_ca_pem.empty()},
-             {"auth", !opt.service.auth_token.empty()},
-             {"workers", server->service().workers()},
-             {"queue", server->service().queue_capacity()},
-             {"max_vertices", opt.service.limits.max_vertices},
-             {"metrics_port", server->metrics_port()},
-             {"version", AMESH_VERSION}});
+  log_event(
+      *logger, format, spdlog::level::info, "listening",
+      {{"address", listen},
+       {"port", server->port()},
+       {"tls", !opt.tls_cert_pem.empty()},
+       {"mtls", !opt.client_ca_pem.empty()},
+       {"auth", !opt.service.auth_token.empty()},
+       {"workers", server->service().workers()},
+       {"queue", server->service().queue_capacity()},
+       {"max_vertices", opt.service.limits.max_vertices},
+       {"upload_idle_timeout_ms",
+        static_cast<std::int64_t>(opt.service.upload_idle_timeout.count())},
+       {"download_stall_timeout_ms",
+        static_cast<std::int64_t>(opt.service.download_stall_timeout.count())},
+       {"max_call_duration_ms", static_cast<std::int64_t>(opt.service.max_call_duration.count())},
+       {"reflection", opt.reflection},
+       {"metrics_port", server->metrics_port()},
+       {"version", AMESH_VERSION}});
 
   int sig = 0;
   while (sigwait(&signals, &sig) != 0) {

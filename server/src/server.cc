@@ -3,32 +3,21 @@
 
 #include <thread>
 
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
-#include <grpcpp/impl/server_builder_option.h>
-#include <grpcpp/impl/server_builder_plugin.h>
 #include <grpcpp/resource_quota.h>
 #include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server_builder.h>
 #include <prometheus/exposer.h>
 #include <prometheus/registry.h>
 
+#include "grpc/health/v1/health.pb.h"
+#include "reflection_service.h"
+
 namespace amesh::server {
 namespace {
 constexpr const char* kServiceName = "amesh.v1.MeshAdapter";
+constexpr int kMaxSyncThreads = 16;
 
-// The reflection library adds its plugin to every ServerBuilder as soon as it is linked (a
-// static initializer), whether InitProtoReflectionServerBuilderPlugin() is called or not: this
-// option takes it out again when reflection is off.
-class WithoutReflection final : public grpc::ServerBuilderOption {
- public:
-  void UpdateArguments(grpc::ChannelArguments*) override {}
-  void UpdatePlugins(std::vector<std::unique_ptr<grpc::ServerBuilderPlugin>>* plugins) override {
-    std::erase_if(*plugins, [](const std::unique_ptr<grpc::ServerBuilderPlugin>& p) {
-      return p && p->name() == "proto_server_reflection";
-    });
-  }
-};
 }  // namespace
 
 Expected<std::unique_ptr<AmeshServer>> AmeshServer::start(ServerOptions o) {
@@ -57,17 +46,22 @@ Expected<std::unique_ptr<AmeshServer>> AmeshServer::start(ServerOptions o) {
 
   s->service_ = std::make_unique<MeshAdapterService>(o.service);
   grpc::EnableDefaultHealthCheckService(true);
-  if (o.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
   grpc::ServerBuilder b;
-  if (!o.reflection) b.SetOption(std::make_unique<WithoutReflection>());
   b.AddListeningPort(o.listen, creds, &s->port_);
   b.RegisterService(s->service_.get());
+  if (o.reflection) {
+    // Referenced so that the health descriptors are linked in and reflection can describe them.
+    (void)grpc::health::v1::HealthCheckRequest::descriptor();
+    s->reflection_ = std::make_unique<ReflectionService>(
+        o.service.auth_token, std::vector<std::string>{kServiceName, "grpc.health.v1.Health"});
+    b.RegisterService(s->reflection_.get());
+  }
   b.SetMaxReceiveMessageSize(static_cast<int>(o.service.limits.max_message_bytes));
-  // A backstop on handler threads: admission control refuses extra Adapt calls long before.
+  // Every service here (MeshAdapter, reflection, gRPC's default health service) is on the
+  // callback API and takes no thread from this quota; it bounds any sync-API method added later.
   grpc::ResourceQuota quota("amesh-server");
-  const int capacity = s->service_->workers() + s->service_->queue_capacity();
-  quota.SetMaxThreads(std::max(64, 4 * capacity + 32));
+  quota.SetMaxThreads(kMaxSyncThreads);
   b.SetResourceQuota(quota);
   s->server_ = b.BuildAndStart();
   if (!s->server_ || s->port_ == 0) {
@@ -136,9 +130,13 @@ void AmeshServer::shutdown() {
   if (stopped_) return;
   stopped_ = true;
   if (server_) {
-    // Cancels what is still running; the handlers stop within their polling interval.
+    // Cancels what is still running: every call is answered at once and its worker sees the
+    // cancellation on its next poll; wait for the workers too (their slots come back then).
     server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(50));
     server_->Wait();
+    if (!service_->wait_idle(service_->options().cancel_wait))
+      log_event(*logger_, log_format_, spdlog::level::warn, "workers still running at exit",
+                {{"in_flight", service_->in_flight()}});
     log_event(*logger_, log_format_, spdlog::level::debug, "grpc stopped", {});
   }
   exposer_.reset();

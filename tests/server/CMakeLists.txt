@@ -8,6 +8,8 @@ amesh_test(upload_test upload_test.cc LIBS amesh_service_test_support)
 amesh_test(service_test service_test.cc LIBS amesh_service_test_support amesh_local
            nlohmann_json::nlohmann_json)
 amesh_test(tls_auth_test tls_auth_test.cc LIBS amesh_service_test_support)
+amesh_test(hostile_clients_test hostile_clients_test.cc LIBS amesh_service_test_support)
+amesh_test(reflection_test reflection_test.cc LIBS amesh_service_test_support)
 amesh_test(transfer_service_test transfer_service_test.cc LIBS amesh_service_test_support)
 amesh_test(server_process_test server_process_test.cc LIBS amesh_service_test_support
            nlohmann_json::nlohmann_json)

@@ -66,7 +66,7 @@ def main():
 
     gen = tempfile.mkdtemp(prefix="amesh-py-")
     protos = ["amesh/v1/mesh_adapter.proto", "google/rpc/status.proto",
-              "google/rpc/error_details.proto"]
+              "google/rpc/error_details.proto", "grpc/reflection/v1alpha/reflection.proto"]
     subprocess.run([a.protoc, "-I", a.proto_dir, "--python_out", gen, "--grpc_python_out", gen,
                     "--plugin=protoc-gen-grpc_python=" + a.plugin] + protos, check=True)
     sys.path.insert(0, gen)
@@ -161,6 +161,46 @@ def main():
             if name not in answer:
                 fail("reflection does not list %s: %r" % (name.decode(), answer))
         print("reflection lists amesh.v1.MeshAdapter and grpc.health.v1.Health")
+
+        # What a reflection client (grpcurl, grpc_reflection's ProtoReflectionDescriptorDatabase)
+        # does next: the file of a symbol with its dependencies, rebuilt into a descriptor pool.
+        import importlib.util
+        from google.protobuf import descriptor_pb2, descriptor_pool
+        # Loaded by path: the package name "grpc" is grpcio's.
+        spec = importlib.util.spec_from_file_location(
+            "amesh_reflection_pb2", os.path.join(gen, "grpc/reflection/v1alpha/reflection_pb2.py"))
+        rpb = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(rpb)
+        info = channel.stream_stream(
+            "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+            request_serializer=rpb.ServerReflectionRequest.SerializeToString,
+            response_deserializer=rpb.ServerReflectionResponse.FromString)
+        reqs = [rpb.ServerReflectionRequest(file_containing_symbol="amesh.v1.MeshAdapter"),
+                rpb.ServerReflectionRequest(file_containing_symbol="no.such.Symbol")]
+        answers = list(info(iter(reqs), timeout=10))
+        if len(answers) != 2:
+            fail("reflection: %d answers to 2 requests" % len(answers))
+        pool = descriptor_pool.DescriptorPool()
+        protos_by_name = {}
+        for raw in answers[0].file_descriptor_response.file_descriptor_proto:
+            fdp = descriptor_pb2.FileDescriptorProto.FromString(raw)
+            protos_by_name[fdp.name] = fdp
+
+        def add(name):
+            fdp = protos_by_name.pop(name, None)
+            if fdp is None:
+                return
+            for dep in fdp.dependency:
+                add(dep)
+            pool.Add(fdp)
+        for name in list(protos_by_name):
+            add(name)
+        svc = pool.FindServiceByName("amesh.v1.MeshAdapter")
+        if "Adapt" not in [m.name for m in svc.methods]:
+            fail("reflection: the rebuilt service has no Adapt")
+        if answers[1].error_response.error_code != 5:  # NOT_FOUND
+            fail("reflection: unknown symbol answered %s" % answers[1])
+        print("reflection descriptors rebuild amesh.v1.MeshAdapter (%d methods)" % len(svc.methods))
         channel.close()
         no_reflection(a.server)
     finally:

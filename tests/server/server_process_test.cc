@@ -1,10 +1,16 @@
 // A spawned amesh-server process: flags and environment variables, real requests, errors,
 // SIGTERM drain with a request in flight, exit codes.
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <thread>
+
+#include <grpcpp/create_channel.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -33,6 +39,27 @@ nlohmann::json listening_event(const std::string& log) {
   return {};
 }
 
+std::string http_get(int port, const std::string& path) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    close(fd);
+    return {};
+  }
+  const std::string req = "GET " + path + " HTTP/1.0\r\nHost: localhost\r\n\r\n";
+  std::string out;
+  if (write(fd, req.data(), req.size()) >= 0) {
+    char buf[4096];
+    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;)
+      out.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fd);
+  return out;
+}
+
 class ServerProcess : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -47,6 +74,8 @@ TEST_F(ServerProcess, ServesStopsOnSigtermAndExitsZero) {
   testing::Process p({AMESH_SERVER_BIN, "--listen", "127.0.0.1:0", "--log-format", "json",
                       "--grace-seconds", "20"},
                      {{"AMESH_MAX_VERTICES", "50000"},
+                      {"AMESH_UPLOAD_IDLE_TIMEOUT", "12.5"},
+                      {"AMESH_MAX_CALL_DURATION", "120"},
                       {"AMESH_MAX_CONCURRENT", "1"},
                       {"AMESH_QUEUE", "3"},
                       {"AMESH_AUTH_TOKEN_FILE", dir_ + "/token"}});
@@ -59,6 +88,9 @@ TEST_F(ServerProcess, ServesStopsOnSigtermAndExitsZero) {
   EXPECT_EQ(ev["workers"], 1);
   EXPECT_EQ(ev["queue"], 3);
   EXPECT_EQ(ev["auth"], true);
+  EXPECT_EQ(ev["upload_idle_timeout_ms"], 12500);
+  EXPECT_EQ(ev["max_call_duration_ms"], 120000);
+  EXPECT_EQ(ev["download_stall_timeout_ms"], 60000);
   const int port = ev["port"].get<int>();
   ASSERT_GT(port, 0);
   const std::string target = "127.0.0.1:" + std::to_string(port);
@@ -105,6 +137,50 @@ TEST_F(ServerProcess, ServesStopsOnSigtermAndExitsZero) {
   EXPECT_THAT(p.output(), HasSubstr("\"draining\""));
   EXPECT_THAT(p.output(), HasSubstr("\"stopped\""));
   EXPECT_THAT(p.output(), HasSubstr("\"outcome\":\"UNAUTHENTICATED\""));
+}
+
+TEST_F(ServerProcess, QuietUploadsDoNotHoldSigterm) {
+  // Six uploads that send a header and go quiet fill 2 workers + 4 queue slots; SIGTERM's
+  // drain is over once the idle timeout has ended them, long before the grace period.
+  testing::Process p({AMESH_SERVER_BIN, "--listen", "127.0.0.1:0", "--log-format", "json",
+                      "--max-concurrent", "2", "--queue", "4", "--grace-seconds", "60",
+                      "--upload-idle-timeout", "0.3", "--metrics-listen", "127.0.0.1:0"});
+  ASSERT_TRUE(p.started());
+  ASSERT_TRUE(p.wait_for_output("\"listening\"", 10000)) << p.output();
+  const nlohmann::json ev = listening_event(p.output());
+  ASSERT_TRUE(ev.is_object()) << p.output();
+  EXPECT_EQ(ev["upload_idle_timeout_ms"], 300);
+  auto ch = grpc::CreateChannel("127.0.0.1:" + std::to_string(ev["port"].get<int>()),
+                                grpc::InsecureChannelCredentials());
+  auto stub = v1::MeshAdapter::NewStub(ch);
+  std::vector<std::unique_ptr<grpc::ClientContext>> ctxs;
+  std::vector<std::unique_ptr<grpc::ClientReaderWriter<v1::AdaptRequest, v1::AdaptEvent>>> streams;
+  v1::AdaptRequest header;
+  client::for_each_request(testing::square_job(), [&](const v1::AdaptRequest& m) {
+    header = m;
+    return false;
+  });
+  for (int i = 0; i < 6; ++i) {
+    ctxs.push_back(std::make_unique<grpc::ClientContext>());
+    streams.push_back(stub->Adapt(ctxs.back().get()));
+    ASSERT_TRUE(streams.back()->Write(header));
+  }
+  // The server has admitted all six (a client Write may complete before the server sees it).
+  const int metrics_port = ev["metrics_port"].get<int>();
+  bool admitted = false;
+  for (int i = 0; i < 200 && !admitted; ++i) {
+    admitted =
+        http_get(metrics_port, "/metrics").find("amesh_requests_in_flight 6") != std::string::npos;
+    if (!admitted) std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(admitted) << http_get(metrics_port, "/metrics");
+  const auto t0 = std::chrono::steady_clock::now();
+  p.signal(SIGTERM);
+  EXPECT_EQ(p.wait(10000), 0) << p.output();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(s, 5.0);
+  EXPECT_THAT(p.output(), HasSubstr("--upload-idle-timeout"));
+  for (auto& st : streams) st->Finish();
 }
 
 TEST_F(ServerProcess, BadFlagsExitTwo) {

@@ -1,9 +1,15 @@
 // File: amesh/server/server.h
 //
 // AmeshServer: a running gRPC server with the MeshAdapter service, grpc.health.v1.Health
-// (gRPC's default health service: "" and "amesh.v1.MeshAdapter"), server reflection, optional
-// TLS / mTLS, and an optional Prometheus endpoint. Used by the amesh-server binary and, in
-// process, by the tests.
+// (gRPC's default health service: "" and "amesh.v1.MeshAdapter"), server reflection
+// (grpc.reflection.v1alpha, amesh's own), optional TLS / mTLS, and an optional Prometheus
+// endpoint. Used by the amesh-server binary and, in process, by the tests.
+//  - Threads: every service is on gRPC's callback API, so an open stream (idle upload, idle
+//    reflection stream, health Watch) holds no thread; the threads are gRPC's own, the
+//    service's workers and one timer thread, whatever the number of clients.
+//  - Auth: with a token (ServiceOptions::auth_token) MeshAdapter and reflection need it
+//    (UNAUTHENTICATED at once otherwise); health stays open for probes.
+//  - reflection = false: the reflection service is not registered (UNIMPLEMENTED).
 //
 //   ServerOptions opt;
 //   opt.listen = "127.0.0.1:0";              // port 0: pick a free one
@@ -42,6 +48,8 @@ struct ServerOptions {
   bool reflection = true;
 };
 
+class ReflectionService;
+
 class AmeshServer {
  public:
   // Builds and starts the server. FAILED_PRECONDITION for inconsistent TLS options, IO_ERROR
@@ -64,13 +72,15 @@ class AmeshServer {
   int drain(std::chrono::milliseconds grace);
   // Ends a drain's grace period now (from another thread, e.g. on a second signal).
   void end_grace_now() { cut_grace_.store(true); }
-  // Stops at once (running calls are cancelled). Idempotent.
+  // Stops at once (running calls are cancelled and answered; returns when their workers have
+  // stopped, or after ServiceOptions::cancel_wait). Idempotent.
   void shutdown();
 
  private:
   AmeshServer() = default;
 
   std::unique_ptr<MeshAdapterService> service_;
+  std::unique_ptr<ReflectionService> reflection_;
   std::unique_ptr<grpc::Server> server_;
   std::shared_ptr<Metrics> metrics_;
   std::unique_ptr<prometheus::Exposer> exposer_;
