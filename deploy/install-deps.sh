@@ -25,6 +25,8 @@ done
 
 build_pkgs=(
   build-essential cmake ninja-build ccache pkg-config git clang-format
+  # libFuzzer and the sanitizer runtimes of the fuzz preset (tests/fuzz, docs/fuzzing.md)
+  clang libclang-rt-14-dev
   libeigen3-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev

@@ -5,6 +5,7 @@
 
 #include <new>
 #include <stdexcept>
+#include <string_view>
 
 #include "amesh/io/io_internal.h"
 
@@ -25,6 +26,11 @@ auto guarded(const std::string& path, F&& f) -> decltype(f()) {
 }
 
 Expected<MeshWithFields> read_mesh_with_fields_impl(const std::string& path);
+Expected<Format> mesh_format(const std::string& path);
+Expected<MeshWithFields> parse_mesh(Format format, std::string_view bytes, const std::string& path);
+Expected<Format> sol_format(const std::string& path);
+Expected<Solution> parse_sol(Format format, std::string_view bytes, const std::string& path);
+Expected<Solution> checked_count(Solution sol, const std::string& path, Index expected_vertices);
 Status write_mesh_impl(const Mesh& mesh, const std::string& path,
                        const std::vector<Field>& vertex_fields, const WriteOptions& options);
 Expected<Solution> read_sol_impl(const std::string& path, Index expected_vertices);
@@ -73,6 +79,28 @@ Expected<Mesh> read_mesh(const std::string& path) {
   return std::move(m.mesh);
 }
 
+Expected<MeshWithFields> read_mesh_with_fields_from_memory(std::string_view bytes,
+                                                           const std::string& name) {
+  return guarded(name, [&]() -> Expected<MeshWithFields> {
+    AMESH_ASSIGN_OR_RETURN(Format format, mesh_format(name));
+    return parse_mesh(format, bytes, name);
+  });
+}
+
+Expected<Solution> read_sol_from_memory(std::string_view bytes, const std::string& name,
+                                        Index expected_vertices) {
+  return guarded(name, [&]() -> Expected<Solution> {
+    AMESH_ASSIGN_OR_RETURN(Format format, sol_format(name));
+    if (format == Format::kGmsh) {
+      AMESH_ASSIGN_OR_RETURN(MeshWithFields m, parse_mesh(format, bytes, name));
+      return checked_count(Solution{m.mesh.num_vertices(), std::move(m.fields)}, name,
+                           expected_vertices);
+    }
+    AMESH_ASSIGN_OR_RETURN(Solution sol, parse_sol(format, bytes, name));
+    return checked_count(std::move(sol), name, expected_vertices);
+  });
+}
+
 Status write_mesh(const Mesh& mesh, const std::string& path,
                   const std::vector<Field>& vertex_fields, const WriteOptions& options) {
   return guarded(path, [&] { return write_mesh_impl(mesh, path, vertex_fields, options); });
@@ -92,7 +120,7 @@ Status write_sol(const Solution& sol, const std::string& path, const WriteOption
 
 namespace {
 
-Expected<MeshWithFields> read_mesh_with_fields_impl(const std::string& path) {
+Expected<Format> mesh_format(const std::string& path) {
   AMESH_ASSIGN_OR_RETURN(Format format, format_from_path(path));
   switch (format) {
     case Format::kVtu:
@@ -101,9 +129,12 @@ Expected<MeshWithFields> read_mesh_with_fields_impl(const std::string& path) {
     case Format::kSolBinary:
       return invalid_argument("'" + path + "' is a solution file; use read_sol");
     default:
-      break;
+      return format;
   }
-  AMESH_ASSIGN_OR_RETURN(std::string bytes, detail::read_file(path));
+}
+
+Expected<MeshWithFields> parse_mesh(Format format, std::string_view bytes,
+                                    const std::string& path) {
   switch (format) {
     case Format::kGmsh:
       return detail::read_gmsh(bytes, path);
@@ -116,6 +147,12 @@ Expected<MeshWithFields> read_mesh_with_fields_impl(const std::string& path) {
       return MeshWithFields{std::move(m), {}};
     }
   }
+}
+
+Expected<MeshWithFields> read_mesh_with_fields_impl(const std::string& path) {
+  AMESH_ASSIGN_OR_RETURN(Format format, mesh_format(path));
+  AMESH_ASSIGN_OR_RETURN(std::string bytes, detail::read_file(path));
+  return parse_mesh(format, bytes, path);
 }
 
 Status write_mesh_impl(const Mesh& mesh, const std::string& path,
@@ -140,29 +177,38 @@ Status write_mesh_impl(const Mesh& mesh, const std::string& path,
   return internal_error("unhandled format");
 }
 
-Expected<Solution> read_sol_impl(const std::string& path, Index expected_vertices) {
+Expected<Format> sol_format(const std::string& path) {
   AMESH_ASSIGN_OR_RETURN(Format format, format_from_path(path));
-  Solution sol;
-  if (format == Format::kSol || format == Format::kSolBinary) {
-    AMESH_ASSIGN_OR_RETURN(std::string bytes, detail::read_file(path));
-    if (format == Format::kSol) {
-      AMESH_ASSIGN_OR_RETURN(sol, detail::read_sol_ascii(bytes, path));
-    } else {
-      AMESH_ASSIGN_OR_RETURN(sol, detail::read_sol_binary(bytes, path));
-    }
-  } else if (format == Format::kGmsh) {
-    AMESH_ASSIGN_OR_RETURN(MeshWithFields m, read_mesh_with_fields_impl(path));
-    sol.num_vertices = m.mesh.num_vertices();
-    sol.fields = std::move(m.fields);
-  } else {
+  if (format != Format::kSol && format != Format::kSolBinary && format != Format::kGmsh) {
     return invalid_argument("'" + path + "' is not a solution file (.sol .solb .msh)");
   }
+  return format;
+}
+
+Expected<Solution> parse_sol(Format format, std::string_view bytes, const std::string& path) {
+  if (format == Format::kSol) return detail::read_sol_ascii(bytes, path);
+  return detail::read_sol_binary(bytes, path);
+}
+
+Expected<Solution> checked_count(Solution sol, const std::string& path, Index expected_vertices) {
   if (expected_vertices >= 0 && sol.num_vertices != expected_vertices) {
     return parse_error(path + ": " + std::to_string(sol.num_vertices) +
                        " solution values per field, the mesh has " +
                        std::to_string(expected_vertices) + " vertices");
   }
   return sol;
+}
+
+Expected<Solution> read_sol_impl(const std::string& path, Index expected_vertices) {
+  AMESH_ASSIGN_OR_RETURN(Format format, sol_format(path));
+  if (format == Format::kGmsh) {
+    AMESH_ASSIGN_OR_RETURN(MeshWithFields m, read_mesh_with_fields_impl(path));
+    return checked_count(Solution{m.mesh.num_vertices(), std::move(m.fields)}, path,
+                         expected_vertices);
+  }
+  AMESH_ASSIGN_OR_RETURN(std::string bytes, detail::read_file(path));
+  AMESH_ASSIGN_OR_RETURN(Solution sol, parse_sol(format, bytes, path));
+  return checked_count(std::move(sol), path, expected_vertices);
 }
 
 Status write_sol_impl(const Solution& sol, const std::string& path, const WriteOptions& options) {

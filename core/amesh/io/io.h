@@ -13,6 +13,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "amesh/common/status.h"
@@ -54,9 +55,17 @@ struct MeshWithFields {
 // Reads .mesh / .meshb / .msh. Refs are filled (zeros where the file has none) except
 // vertex_ref from a .msh, which is set only when a corner has a nonzero physical tag. A .msh
 // element's ref is the first physical tag of its entity (0 without one); vertices are
-// numbered by increasing node tag. Orientation is kept as in the file.
+// numbered by increasing node tag. Medit's Corners, RequiredVertices, RequiredEdges and Ridges
+// are kept in Mesh's lists of the same names. Orientation is kept as in the file.
 Expected<Mesh> read_mesh(const std::string& path);
 Expected<MeshWithFields> read_mesh_with_fields(const std::string& path);
+
+// read_mesh_with_fields / read_sol of bytes already in memory (an upload, a fuzzer's input):
+// `name` stands for the path, picking the format by its extension and naming it in errors.
+Expected<MeshWithFields> read_mesh_with_fields_from_memory(std::string_view bytes,
+                                                           const std::string& name);
+Expected<Solution> read_sol_from_memory(std::string_view bytes, const std::string& name,
+                                        Index expected_vertices = -1);
 
 struct WriteOptions {
   // .meshb/.solb: 2 (32-bit ints, 64-bit reals), 3 (64-bit offsets) or 4 (64-bit ints too).
@@ -72,7 +81,7 @@ struct WriteOptions {
 // that reads back to the same double.
 // What each format keeps: Medit (.mesh/.meshb) everything but the adjacency; Gmsh keeps
 // vertices, cells, edges and their refs, corners (as point elements, with their vertex_ref),
-// not the refs of other vertices nor required entities; .vtu is for viewing.
+// not the refs of other vertices nor required entities and ridges; .vtu is for viewing.
 Status write_mesh(const Mesh& mesh, const std::string& path,
                   const std::vector<Field>& vertex_fields = {}, const WriteOptions& options = {});
 

@@ -6,4 +6,5 @@ amesh_test(io_test
   malformed_test.cc
   perf_test.cc
   mutation_test.cc
+  memory_test.cc
   LIBS amesh::core)
