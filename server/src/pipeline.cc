@@ -334,7 +334,10 @@ grpc::Status execute(Upload&& upload, const Limits& limits, const AdaptFn& adapt
   const auto t_adapt = Clock::now();
   Expected<AdaptResult> r =
       adapt(input, to_core_options(header.options(), limits), progress, cancel);
-  if (!r) return to_grpc(r.status(), "request");
+  // The generator's only quota is the vertex cap (memory runs out with it too).
+  if (!r)
+    return to_grpc(r.status(), r.status().code() == StatusCode::kResourceExhausted ? "max_vertices"
+                                                                                   : "request");
   // Never answered OK with a mesh the report found invalid (the report is skipped on request).
   const QualityReport::Validity& valid = r->report.validity;
   if (!valid.ok && !valid.first_problem.empty())

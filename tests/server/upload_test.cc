@@ -491,6 +491,21 @@ TEST(Geometry, BadGeometryOptions) {
   expect_bad(assemble(job), "header.options.ridge_angle_deg");
 }
 
+// A limit the generator hits (not the upload) is a QuotaFailure naming the limit, not "request".
+TEST(Upload, GeneratorLimitIsAQuotaFailureNamingMaxVertices) {
+  client::Job job = testing::square_job("uniform", {{"h", 0.01}});
+  Upload up;
+  ASSERT_TRUE(assemble(messages_of(job), {}, &up).ok());
+  Limits limits;
+  limits.max_vertices = 500;
+  JobOutput out;
+  const grpc::Status st = execute(std::move(up), limits, amesh::adapt, {}, {}, &out);
+  ASSERT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << st.error_message();
+  const client::Error e = client::Error::from_status(st);
+  ASSERT_EQ(e.quota_violations.size(), 1u) << st.error_message();
+  EXPECT_EQ(e.quota_violations[0].field, "max_vertices");
+}
+
 TEST(Geometry, ExecutePutsTheBoundaryOnTheCurves) {
   client::Job job = testing::square_job("uniform", {{"h", 0.1}});
   *job.header.mutable_geometry() = hole_geometry_proto();
