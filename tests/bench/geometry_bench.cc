@@ -34,6 +34,20 @@
 namespace amesh {
 namespace {
 
+// A program name without a slash is looked up on PATH (as a shell would); "" when not found.
+std::string on_path(const std::string& name) {
+  if (name.empty() || name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "";
+  for (std::size_t a = 0; a <= dirs.size();) {
+    const std::size_t b = std::min(dirs.find(':', a), dirs.size());
+    const std::filesystem::path candidate = std::filesystem::path(dirs.substr(a, b - a)) / name;
+    if (b > a && std::filesystem::exists(candidate)) return candidate.string();
+    a = b + 1;
+  }
+  return "";
+}
+
 constexpr double kPi = std::numbers::pi;
 using geometry::Curve;
 
@@ -531,7 +545,7 @@ int main(int argc, char** argv) {
   CLI::App app{"geometry_bench: the curved-wall measurements of docs/geometry.md"};
   bool hole = false, naca = false, cylinder = false;
   int calls = 20, per_side = 150, ngon = 4000;
-  std::string mmg2d = "/tmp/scratch/mmg/build/bin/mmg2d_O3", keep, mmg_args = "-hgrad -1";
+  std::string mmg2d = "mmg2d_O3", keep, mmg_args = "-hgrad -1";
   app.add_flag("--hole", hole, "the hole loop (amesh reconstruct / geometry, mmg2d -hausd)");
   app.add_flag("--naca", naca, "NACA 0012 with a boundary-layer metric");
   app.add_flag("--cylinder", cylinder, "the cylinder layer, circle vs polygon");
@@ -542,6 +556,7 @@ int main(int argc, char** argv) {
   app.add_option("--mmg2d-args", mmg_args, "mmg2d's options besides -hausd")->capture_default_str();
   app.add_option("--keep", keep, "directory for mmg2d's files (default: a temporary one)");
   CLI11_PARSE(app, argc, argv);
+  mmg2d = amesh::on_path(mmg2d);
   if (!hole && !naca && !cylinder) hole = naca = cylinder = true;
   const std::string dir =
       keep.empty() ? (std::filesystem::temp_directory_path() / "geometry_bench").string() : keep;
