@@ -81,7 +81,10 @@ int run_capabilities(const CapabilitiesOptions& o) {
   if (!o.local)
     std::cout << "workers:            " << caps.workers() << "\n"
               << "queue:              " << caps.queue() << "\n"
-              << "auth_required:      " << (caps.auth_required() ? "yes" : "no") << "\n";
+              << "auth_required:      " << (caps.auth_required() ? "yes" : "no") << "\n"
+              << "time limits (s):    upload idle " << caps.upload_idle_timeout_seconds()
+              << ", download stall " << caps.download_stall_timeout_seconds() << ", call "
+              << caps.max_call_duration_seconds() << " (0 = none)\n";
   return kExitOk;
 }
 

@@ -196,6 +196,10 @@ void MeshAdapterService::capabilities(v1::Capabilities* caps) const {
   caps->set_workers(static_cast<std::uint32_t>(workers_));
   caps->set_queue(static_cast<std::uint32_t>(queue_));
   caps->set_auth_required(!opt_.auth_token.empty());
+  const auto seconds = [](std::chrono::milliseconds d) { return d.count() / 1000.0; };
+  caps->set_upload_idle_timeout_seconds(seconds(opt_.upload_idle_timeout));
+  caps->set_download_stall_timeout_seconds(seconds(opt_.download_stall_timeout));
+  caps->set_max_call_duration_seconds(seconds(opt_.max_call_duration));
   for (const char* s : {"queued", "boundary", "triangulate", "scaffold", "insert", "fill",
                         "reconnect", "smooth", "quads", "report"})
     caps->add_output_stages(s);

@@ -442,9 +442,15 @@ TEST(Service, DrainCancelsWhatOutlivesTheGracePeriod) {
 TEST(Service, Capabilities) {
   auto opt = testing::service_options({}, 3, 5);
   opt.limits.max_vertices = 12345;
+  opt.upload_idle_timeout = 1500ms;
+  opt.download_stall_timeout = 0ms;
+  opt.max_call_duration = 600s;
   TestServer ts(opt);
   auto caps = ts.client().capabilities(in(5s));
   ASSERT_TRUE(caps) << caps.error().to_string();
+  EXPECT_DOUBLE_EQ(caps->upload_idle_timeout_seconds(), 1.5);
+  EXPECT_DOUBLE_EQ(caps->download_stall_timeout_seconds(), 0.0);
+  EXPECT_DOUBLE_EQ(caps->max_call_duration_seconds(), 600.0);
   EXPECT_EQ(caps->api_version(), "amesh.v1");
   EXPECT_EQ(caps->workers(), 3u);
   EXPECT_EQ(caps->queue(), 5u);
