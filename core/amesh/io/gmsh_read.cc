@@ -125,8 +125,10 @@ class GmshParser {
   Status node_index(std::int64_t tag, const C& ctx, Index& out) const {
     Index v = kNone;
     if (tag >= min_tag_ && tag <= max_tag_) {
+      // A header declaring no nodes keeps its tag range but maps nothing (found by fuzzing).
       if (dense_) {
-        v = dense_map_[static_cast<std::size_t>(tag - min_tag_)];
+        const auto i = static_cast<std::size_t>(tag - min_tag_);
+        if (i < dense_map_.size()) v = dense_map_[i];
       } else if (auto it = sparse_map_.find(tag); it != sparse_map_.end()) {
         v = it->second;
       }

@@ -146,5 +146,18 @@ TEST(Gmsh, FieldOfTheWrongSizeIsRejected) {
   EXPECT_THAT(st.message(), ::testing::HasSubstr("field 'u' has 2 values"));
 }
 
+// Found by the fuzzer: a $Nodes header that declares no nodes but a tag range, then an element
+// naming a tag in that range, read the empty tag map out of bounds.
+TEST(Gmsh, ElementsOnAnEmptyNodeSectionAreRefused) {
+  const std::string text =
+      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+      "$Entities\n0 0 1 0\n1 0 0 0 1 1 0 0 0\n$EndEntities\n"
+      "$Nodes\n1 0 1 1\n2 1 0 0\n$EndNodes\n"
+      "$Elements\n1 1 1 1\n2 1 2 1\n1 1 1 1\n$EndElements\n";
+  auto r = read_mesh_with_fields_from_memory(text, "empty_nodes.msh");
+  ASSERT_FALSE(r.has_value());
+  EXPECT_THAT(r.status().message(), ::testing::HasSubstr("unknown node tag 1"));
+}
+
 }  // namespace
 }  // namespace amesh::io
