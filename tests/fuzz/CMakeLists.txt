@@ -17,8 +17,10 @@ function(amesh_fuzzer name)
   if(ARG_DICT)
     set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DICT})
   endif()
+  # A fixed seed: the same binary and seeds explore the same inputs, only as far as time allows.
   add_test(NAME ${name}
-           COMMAND ${name} -max_total_time=${AMESH_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=1024
+           COMMAND ${name} -seed=1 -max_total_time=${AMESH_FUZZ_SECONDS} -timeout=5
+                   -rss_limit_mb=1024
                    -print_final_stats=1 -artifact_prefix=${work}/ ${dict}
                    ${work}/corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
            WORKING_DIRECTORY ${work})
