@@ -46,6 +46,40 @@ struct Piece {
   double len;
 };
 
+// Each piece is at most 1/4 in the metric: 8 pieces per boundary point at most when the mesh
+// fits in max_vertices.
+std::size_t piece_budget(const Context& ctx) {
+  return static_cast<std::size_t>(
+      std::min<std::int64_t>(8 * ctx.options().max_vertices + (1 << 20), 1LL << 31));
+}
+
+// Why measuring stopped: cancelled, or the pieces ran past piece_budget.
+Status measuring_stopped(const Context& ctx) {
+  if (ctx.was_cancelled()) return cancelled("cancelled during boundary discretisation");
+  return resource_exhausted("the boundary alone would need more than max_vertices = " +
+                            std::to_string(ctx.options().max_vertices) + " points in this metric");
+}
+
+// Raises the counts of the curves (each with `len` and `count`) to a triangle's worth of points
+// in all, where the points are longest, and checks the total against max_vertices.
+template <typename Measured>
+Status settle_counts(std::vector<Measured>& ms, std::size_t points_so_far, const Context& ctx) {
+  int total = 0;
+  for (const Measured& m : ms) total += m.count;
+  while (total < 3) {
+    auto it = std::max_element(ms.begin(), ms.end(), [](const Measured& a, const Measured& b) {
+      return a.len / a.count < b.len / b.count;
+    });
+    ++it->count;
+    ++total;
+  }
+  if (static_cast<std::int64_t>(points_so_far) + total > ctx.options().max_vertices) {
+    return resource_exhausted("boundary alone needs more than max_vertices = " +
+                              std::to_string(ctx.options().max_vertices) + " points");
+  }
+  return {};
+}
+
 // Returns false when more than `budget` pieces would be needed (a metric no mesh can meet), or
 // when the context is cancelled.
 bool measure_segment(Vec2 a, Vec2 b, Context& ctx, LocateHint& hint, double piece_len,
@@ -240,32 +274,15 @@ Status discretize_curves(const std::vector<geometry::Curve>& curves, Context& ct
     int count = 1;
   };
   std::vector<Measured> ms(curves.size());
-  const std::size_t budget = static_cast<std::size_t>(
-      std::min<std::int64_t>(8 * ctx.options().max_vertices + (1 << 20), 1LL << 31));
+  const std::size_t budget = piece_budget(ctx);
   for (std::size_t c = 0; c < curves.size(); ++c) {
     if (ctx.cancelled(64)) return cancelled("cancelled during boundary discretisation");
-    if (!measure_curve(curves[c], ctx, hint, piece_len, hausd, ms[c].pieces, budget)) {
-      if (ctx.was_cancelled()) return cancelled("cancelled during boundary discretisation");
-      return resource_exhausted("the boundary alone would need more than max_vertices = " +
-                                std::to_string(ctx.options().max_vertices) +
-                                " points in this metric");
-    }
+    if (!measure_curve(curves[c], ctx, hint, piece_len, hausd, ms[c].pieces, budget))
+      return measuring_stopped(ctx);
     for (const CurvePiece& pc : ms[c].pieces) ms[c].len += pc.len;
     ms[c].count = std::max(1, static_cast<int>(std::lround(ms[c].len)));
   }
-  int total = 0;
-  for (const Measured& m : ms) total += m.count;
-  while (total < 3) {  // a loop needs at least a triangle's worth of points
-    auto it = std::max_element(ms.begin(), ms.end(), [](const Measured& a, const Measured& b) {
-      return a.len / a.count < b.len / b.count;
-    });
-    ++it->count;
-    ++total;
-  }
-  if (static_cast<std::int64_t>(out.xy.size()) + total > ctx.options().max_vertices) {
-    return resource_exhausted("boundary alone needs more than max_vertices = " +
-                              std::to_string(ctx.options().max_vertices) + " points");
-  }
+  AMESH_RETURN_IF_ERROR(settle_counts(ms, out.xy.size(), ctx));
   const Index first = static_cast<Index>(out.xy.size());
   std::vector<int> counts(curves.size());
   for (std::size_t c = 0; c < curves.size(); ++c) {
@@ -411,36 +428,17 @@ Expected<BoundaryPoints> discretize_boundary(const Domain& domain, Context& ctx)
       cu.ref = l.ref[s];
       for (std::size_t k = s; k < e; ++k) {
         pieces.clear();
-        // Each piece is at most 1/4 in the metric: 8 pieces per boundary point at most when the
-        // mesh fits in max_vertices.
-        const std::size_t budget = static_cast<std::size_t>(
-            std::min<std::int64_t>(8 * ctx.options().max_vertices + (1 << 20), 1LL << 31));
         if (ctx.cancelled(64)) return cancelled("cancelled during boundary discretisation");
-        if (!measure_segment(l.p[k % n], l.p[(k + 1) % n], ctx, hint, piece_len, pieces, budget)) {
-          if (ctx.was_cancelled()) return cancelled("cancelled during boundary discretisation");
-          return resource_exhausted("the boundary alone would need more than max_vertices = " +
-                                    std::to_string(ctx.options().max_vertices) +
-                                    " points in this metric");
-        }
+        if (!measure_segment(l.p[k % n], l.p[(k + 1) % n], ctx, hint, piece_len, pieces,
+                             piece_budget(ctx)))
+          return measuring_stopped(ctx);
         cu.pieces.insert(cu.pieces.end(), pieces.begin(), pieces.end());
       }
       for (const Piece& pc : cu.pieces) cu.len += pc.len;
       cu.count = std::max(1, static_cast<int>(std::lround(cu.len)));
       if (ctx.cancelled(1)) return cancelled("cancelled during boundary discretisation");
     }
-    int total = 0;
-    for (const Curve& cu : curves) total += cu.count;
-    while (total < 3) {  // a loop needs at least a triangle's worth of points
-      auto it = std::max_element(curves.begin(), curves.end(), [](const Curve& a, const Curve& b) {
-        return a.len / a.count < b.len / b.count;
-      });
-      ++it->count;
-      ++total;
-    }
-    if (static_cast<std::int64_t>(out.xy.size()) + total > ctx.options().max_vertices) {
-      return resource_exhausted("boundary alone needs more than max_vertices = " +
-                                std::to_string(ctx.options().max_vertices) + " points");
-    }
+    AMESH_RETURN_IF_ERROR(settle_counts(curves, out.xy.size(), ctx));
     for (Curve& cu : curves) {
       // Start point of the curve.
       const Vec2 s = l.p[cu.start];
